@@ -25,13 +25,22 @@ from runout.errors import SimulationError
 
 @njit(cache=True, parallel=True)
 def _max_speed2(u, n):
+    """Largest squared speed of the first ``n`` rows; NaN when any of them is NaN (numba's ``max``
+    skipped NaN, so a diverged state looked like a fluid at rest)."""
     best = np.zeros(n)
     for i in prange(n):
         s = 0.0
         for a in range(u.shape[1]):
             s += u[i, a] * u[i, a]
         best[i] = s
-    return best.max() if n else 0.0
+    m = 0.0
+    for i in range(n):
+        v = best[i]
+        if v != v:
+            return v
+        if v > m:
+            m = v
+    return m
 
 
 #: below this many particles the kernels run on one thread (config.threads = 0)

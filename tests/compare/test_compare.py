@@ -10,13 +10,9 @@ from runout.cli.main import main
 from runout.compare.study import COLUMNS, equivalent_drag
 from runout.errors import InputError
 from runout.io.table import read_csv
-from runout.scene.load import load_scene, validate
+from runout.scene.load import validate
 
-
-def small_scene(**values):
-    """compare_plane, coarse and short: l0 = 0.5 m, 2.5 s of MPS."""
-    return load_scene("compare_plane").with_values({"mps.numerics.l0_m": 0.5, "mps.numerics.t_end_s": 2.5,
-                                                   "compare.sample_interval_s": 0.25, **values})
+from cmp_scenes import small_scene, write_plane_dem
 
 
 def test_equivalent_drag_of_a_film():
@@ -30,11 +26,16 @@ def test_equivalent_drag_of_a_film():
 
 
 @pytest.fixture(scope="module")
-def compared(tmp_path_factory):
+def dem(tmp_path_factory):
+    return write_plane_dem(tmp_path_factory.mktemp("dem") / "plane.tif")
+
+
+@pytest.fixture(scope="module")
+def compared(dem, tmp_path_factory):
     from runout.run import run_scene
 
     out = tmp_path_factory.mktemp("compare")
-    summary, _ = run_scene(small_scene(), out_dir=out, progress=False)
+    summary, _ = run_scene(small_scene(dem), out_dir=out, progress=False)
     return summary, out
 
 
@@ -72,7 +73,7 @@ def test_start_from_rest_agrees_with_the_shared_acceleration(compared):
     v_pm = 9.81 * 0.5 / b * (1.0 - math.exp(-b * t))
     assert c["pm_speed_mps"][k] == pytest.approx(v_pm, rel=1e-3)
     assert c["mps_centroid_speed_mps"][k] == pytest.approx(c["pm_speed_mps"][k], rel=0.1)
-    assert summary["pointmass"]["effects"] == ["viscous_drag"]
+    assert summary["pointmass"]["effects"] == ["friction", "viscous_drag", "turbulent_drag"]
     assert summary["equivalent_drag"]["thickness_m"] == pytest.approx(1.0, abs=0.26)   # 2 layers of 0.5 m
 
 
@@ -85,17 +86,17 @@ def test_start_from_rest_agrees_with_the_shared_acceleration(compared):
     ({"mps.case.xmax_m": -5.0}, ("'mps.case.xmax_m'",)),
     ({"compare.pointmass_drag": "guess"}, ("'compare.pointmass_drag'",)),
 ])
-def test_bad_compare_scenes_are_one_line_errors(values, fragments):
+def test_bad_compare_scenes_are_one_line_errors(dem, values, fragments):
     with pytest.raises(InputError) as info:
-        small_scene(**values)
+        small_scene(dem, **values)
     message = str(info.value)
     assert "\n" not in message
     for fragment in fragments:
         assert fragment in message, message
 
 
-def test_equivalence_needs_a_newtonian_fluid_and_the_cli_exits_2(tmp_path, capsys):
-    raw = small_scene().raw
+def test_equivalence_needs_a_newtonian_fluid_and_the_cli_exits_2(dem, tmp_path, capsys):
+    raw = small_scene(dem).raw
     raw["mps"]["fluid"] = {}
     raw["mps"]["effects"]["bingham"] = {"yield_stress_pa": 100.0, "plastic_viscosity_pa_s": 50.0}
     with pytest.raises(InputError, match="'compare.pointmass_drag': 'equivalent' needs a Newtonian"):

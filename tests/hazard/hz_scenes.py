@@ -1,8 +1,9 @@
 """Inputs shared by the hazard tests: a synthetic DEM written as a GeoTIFF, and scene builders.
 
 Kernel specialisations are compiled once per (terrain kernel, effect set): every point-mass run of these
-tests uses the bicubic DEM sampler with friction and turbulent drag (the set of the real-terrain scenes
-and of tests/pointmass's DEM tests), so the suite compiles one point-mass kernel.
+tests and of tests/compare uses the bicubic DEM sampler with friction, viscous and turbulent drag
+(:data:`EFFECTS`; a zero coefficient is physically the same as an absent effect), so the two suites
+compile one point-mass kernel between them.
 """
 
 from __future__ import annotations
@@ -22,6 +23,10 @@ LENGTH = 1500.0
 WIDTH = 300.0
 Z0 = 600.0
 MEAN_SLOPE_DEG = 34.0
+#: the effect set of every point-mass run in tests/hazard and tests/compare (one kernel)
+EFFECT_SET = ("friction", "viscous_drag", "turbulent_drag")
+#: with the avaframe builder's scenes (friction, turbulent drag): add the zero viscous drag
+ZERO_VISCOUS = "effects.viscous_drag.b_per_unit_mass_per_s=0.0"
 X0_MAP = 500000.0     # a projected CRS (EPSG:31287, as the AvaFrame cases): map x of the DEM's left edge
 Y0_MAP = 300000.0     # map y of the valley axis
 
@@ -51,12 +56,13 @@ def write_parabola_dem(path: Path) -> Path:
 
 
 def hazard_scene(dem: Path, *, mu=0.4, start_x=60.0, c=0.0, **tables) -> dict:
-    """A hazard scene on the parabola DEM: a point release on the axis, friction and turbulent drag."""
+    """A hazard scene on the parabola DEM: a point release on the axis, friction (and zero drags)."""
     data = {
         "model": "hazard",
         "terrain": {"kind": "dem", "path": str(dem)},
         "release": {"kind": "point", "x_m": X0_MAP + start_x, "y_m": Y0_MAP, "thickness_m": 1.0},
-        "effects": {"friction": {"mu": mu}, "turbulent_drag": {"c_per_unit_mass_per_m": c}},
+        "effects": {"friction": {"mu": mu}, "viscous_drag": {"b_per_unit_mass_per_s": 0.0},
+                    "turbulent_drag": {"c_per_unit_mass_per_m": c}},
         "numerics": {"dt_s": 0.05, "t_max_s": 200.0},
         "hazard": {"thalweg_points_m": [[X0_MAP, Y0_MAP], [X0_MAP + LENGTH, Y0_MAP]], "footprint_width_m": 40.0},
         "output": {"figures": False},

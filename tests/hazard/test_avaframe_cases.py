@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from hz_scenes import AVAFRAME
+from hz_scenes import AVAFRAME, ZERO_VISCOUS
 from runout.cli.main import main
 from runout.hazard.avaframe import avaframe_scene
 
@@ -36,7 +36,8 @@ def test_calibrated_avakot_ensemble_matches_the_reference_runout_angle(tmp_path,
     footprints that overlap the reference's by at least 40 % (intersection over union)."""
     import rasterio
 
-    code = main(["hazard", "--avaframe", str(AVAFRAME / "avaKot"), "--members", "30", "--out", str(tmp_path)])
+    code = main(["hazard", "--avaframe", str(AVAFRAME / "avaKot"), "--members", "30", "--out", str(tmp_path),
+                 "--set", ZERO_VISCOUS])
     assert code == 0
     printed = capsys.readouterr().out
     assert "calibrated mu" in printed and "angle difference" in printed

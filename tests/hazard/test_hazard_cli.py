@@ -64,7 +64,7 @@ def test_bad_options_exit_2(tmp_path, dem, capsys):
     _fails(capsys, ["hazard", "valley"], "runs hazard scenes")
     # a varied key of an effect the scene does not list: the member names the key
     data = hazard_scene(dem, ensemble={"members": 3, "vary": {
-        "effects.viscous_drag.b_per_unit_mass_per_s": {"distribution": "uniform", "min": 0.1, "max": 0.2}}})
+        "effects.entrainment.alpha_e_kg_per_m": {"distribution": "uniform", "min": 0.1, "max": 0.2}}})
     _fails(capsys, ["hazard", _scene_file(tmp_path, data), "--out", str(tmp_path / "o")],
            "member 0", "vary the parameters of listed effects only")
 
