@@ -111,6 +111,47 @@ def _rotate_into_plane(hx, hy, hz, nx, ny, nz):
 
 
 @njit(cache=True, inline="always")
+def _capped_spring(hx, hy, hz, nx, ny, nz, vx, vy, vz, k, c, cap, dt):
+    r"""One step of a history spring with a dashpot and a magnitude cap, in the plane normal to n.
+
+    .. math:: \xi \leftarrow R(\xi) + v\Delta t,\quad F = -k\xi - c v,\quad
+              |F| \le F_{max} \ (\text{else } F \leftarrow F_{max}\hat F,\ \xi = -F/k)
+
+    The common form of the tangential (Cundall & Strack) and rolling (Jiang et al.) springs.
+
+    Returns
+    -------
+    fx, fy, fz, hx, hy, hz, elastic, damped, capped_loss
+        Force (or moment), new history, stored energy :math:`k|\xi|^2/2`, and the dissipated energy
+        :math:`-F\cdot v\Delta t - \Delta E` booked as damping while the spring holds, else as the
+        capped loss (sliding, rolling).
+    """
+    hx, hy, hz, old2 = _rotate_into_plane(hx, hy, hz, nx, ny, nz)
+    hx += vx * dt
+    hy += vy * dt
+    hz += vz * dt
+    fx = -k * hx - c * vx
+    fy = -k * hy - c * vy
+    fz = -k * hz - c * vz
+    f2 = fx * fx + fy * fy + fz * fz
+    capped = f2 > cap * cap
+    if capped:
+        scale = cap / math.sqrt(f2)
+        fx *= scale
+        fy *= scale
+        fz *= scale
+        inv = -1.0 / k
+        hx = fx * inv
+        hy = fy * inv
+        hz = fz * inv
+    elastic = 0.5 * k * (hx * hx + hy * hy + hz * hz)
+    lost = -(fx * vx + fy * vy + fz * vz) * dt - (elastic - 0.5 * k * old2)
+    if capped:
+        return fx, fy, fz, hx, hy, hz, elastic, 0.0, lost
+    return fx, fy, fz, hx, hy, hz, elastic, lost, 0.0
+
+
+@njit(cache=True, inline="always")
 def tangential_coulomb(p, nx, ny, nz, vtx, vty, vtz, fn, kn, gn, hx, hy, hz, dt):
     r"""Tangential history spring with a Coulomb limit.
 
@@ -123,32 +164,8 @@ def tangential_coulomb(p, nx, ny, nz, vtx, vty, vtz, fn, kn, gn, hx, hy, hz, dt)
     -------
     ftx, fty, ftz, hx, hy, hz, elastic, damped, slid
     """
-    kt = p[KT_RATIO] * kn
-    gt = p[GT_RATIO] * gn
-    hx, hy, hz, old2 = _rotate_into_plane(hx, hy, hz, nx, ny, nz)
-    hx += vtx * dt
-    hy += vty * dt
-    hz += vtz * dt
-    fx = -kt * hx - gt * vtx
-    fy = -kt * hy - gt * vty
-    fz = -kt * hz - gt * vtz
-    f2 = fx * fx + fy * fy + fz * fz
-    fmax = p[MU] * fn
-    sliding = f2 > fmax * fmax
-    if sliding:
-        scale = fmax / math.sqrt(f2)
-        fx *= scale
-        fy *= scale
-        fz *= scale
-        inv = -1.0 / kt
-        hx = fx * inv
-        hy = fy * inv
-        hz = fz * inv
-    elastic = 0.5 * kt * (hx * hx + hy * hy + hz * hz)
-    lost = -(fx * vtx + fy * vty + fz * vtz) * dt - (elastic - 0.5 * kt * old2)
-    if sliding:
-        return fx, fy, fz, hx, hy, hz, elastic, 0.0, lost
-    return fx, fy, fz, hx, hy, hz, elastic, lost, 0.0
+    return _capped_spring(hx, hy, hz, nx, ny, nz, vtx, vty, vtz, p[KT_RATIO] * kn, p[GT_RATIO] * gn,
+                          p[MU] * fn, dt)
 
 
 @njit(cache=True, inline="always")
@@ -184,29 +201,7 @@ def rolling_jiang(p, nx, ny, nz, wx, wy, wz, fn, kn, gn, rbar, hx, hy, hz, dt):
     kr = kn * geometry
     cr = gn * geometry
     yield_moment = p[ZETA] * fn * width * p[ROLL_Y]
-    hx, hy, hz, old2 = _rotate_into_plane(hx, hy, hz, nx, ny, nz)
-    hx += rx * dt
-    hy += ry * dt
-    hz += rz * dt
-    mx = -kr * hx - cr * rx
-    my = -kr * hy - cr * ry
-    mz = -kr * hz - cr * rz
-    m2 = mx * mx + my * my + mz * mz
-    capped = m2 > yield_moment * yield_moment
-    if capped:
-        scale = yield_moment / math.sqrt(m2)
-        mx *= scale
-        my *= scale
-        mz *= scale
-        inv = -1.0 / kr
-        hx = mx * inv
-        hy = my * inv
-        hz = mz * inv
-    elastic = 0.5 * kr * (hx * hx + hy * hy + hz * hz)
-    lost = -(mx * rx + my * ry + mz * rz) * dt - (elastic - 0.5 * kr * old2)
-    if capped:
-        return mx, my, mz, hx, hy, hz, elastic, 0.0, lost
-    return mx, my, mz, hx, hy, hz, elastic, lost, 0.0
+    return _capped_spring(hx, hy, hz, nx, ny, nz, rx, ry, rz, kr, cr, yield_moment, dt)
 
 
 @njit(cache=True, inline="always")
