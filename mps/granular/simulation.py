@@ -16,7 +16,7 @@ from mps.granular.cases import Setup, build_case, materials_of
 from mps.granular.effects import EFFECTS, fill_table, law_names, modes
 from mps.granular.particles import ParticleArrays
 from mps.granular.solver import GranularSolver, TerrainWall
-from mps.granular.timestep import MAX_IMPACT_OVERLAP, choose_time_step, impact_overlaps
+from mps.granular.timestep import MAX_IMPACT_OVERLAP, choose_time_step, impact_overlaps, stiffening_needed
 from runout.errors import InputError
 
 FAR = 1e30
@@ -56,7 +56,10 @@ class Simulation:
                                               fraction=numerics.time_step_fraction, speed_scale=speed_scale,
                                               speed_fraction=numerics.speed_step_fraction)
             dt = self.time_step.dt_s
-            self._check_overlap(laws["normal"], speed_scale)
+            # the impact check takes the drop-height estimate even when max_speed_m_per_s is lower: grains
+            # reach that speed whatever the time step's scale (with 0.05 m/s given for a 12 mm column,
+            # contacts 3 times too soft were accepted and 96 of its 97 grains fell through the floor)
+            self._check_overlap(laws["normal"], max(speed_scale, self._speed_scale()))
         self.dt = dt
         densities = [m.density_kg_per_m3 for m in self.materials]
         particles = ParticleArrays.create(self.setup.positions, self.setup.radius, self.setup.material, densities,
@@ -77,15 +80,43 @@ class Simulation:
             self._remove_moulds()
 
     def _check_overlap(self, law: str, speed_scale: float) -> None:
-        """Refuse contacts so soft that an impact at the speed scale pushes a grain through a wall."""
+        """Refuse contacts so soft that an impact at the speed scale pushes a grain through a wall; the
+        message names the key that sets the stiffness of the pairs over the limit and its allowed range
+        (the stiffening the worst of the pairs that key sets needs)."""
         overlaps = impact_overlaps(self.table, self.dimension, law, speed_scale, self.g)
         pair = max(overlaps, key=overlaps.get)
         if overlaps[pair] > MAX_IMPACT_OVERLAP:
+            needs = {}
+            for name in (p for p, v in overlaps.items() if v > MAX_IMPACT_OVERLAP):
+                key, param, value = self._stiffness_key(law, name)
+                factor = stiffening_needed(self.table, self.dimension, law, speed_scale, self.g, name)
+                if factor > needs.get(key, (0.0,))[0]:
+                    needs[key] = (factor, param, value)
+            key = max(needs, key=lambda k: needs[k][0])
+            factor, param, value = needs[key]
+            if param == "contact_time_s":
+                allowed = f"{param} <= {value / math.sqrt(factor):.4g} s"
+            else:
+                allowed = f"{param} >= {value * factor:.4g} {'Pa' if law == 'hertz' else 'N/m'}"
             raise InputError(
-                f"{self.scene.source}: [effects.contact] is too soft for this scene: an impact at the speed "
+                f"{self.scene.source}: {key} = {value:.6g} is too soft for this scene: an impact at the speed "
                 f"scale {speed_scale:.3g} m/s overlaps the pair {pair} by {overlaps[pair]:.3g} grain radii (at "
-                f"most {MAX_IMPACT_OVERLAP:g}: deeper, grains pass through walls and each other); use a "
-                f"shorter contact_time_s or a stiffer contact")
+                f"most {MAX_IMPACT_OVERLAP:g}: deeper, grains pass through walls and each other); allowed: "
+                f"{allowed}")
+
+    def _stiffness_key(self, law: str, pair: str) -> tuple[str, str, float]:
+        """Scene key, parameter name and value of the input that sets the normal stiffness of ``pair``."""
+        contact = self.effects["contact"]
+        a, b = pair.split("-")
+        if law == "hertz":
+            name = "effective_modulus_Pa"
+        elif contact.pair_has("stiffness_N_per_m", a, b) or (
+                not contact.pair_has("contact_time_s", a, b) and contact.params.stiffness_N_per_m is not None):
+            name = "stiffness_N_per_m"
+        else:
+            name = "contact_time_s"
+        key = f"effects.contact.pairs.{pair}.{name}" if contact.pair_has(name, a, b) else f"effects.contact.{name}"
+        return key, name, float(contact.value(name, a, b))
 
     def _speed_scale(self) -> float:
         """Largest initial speed (translation or rim speed of the spin) plus the free-fall speed."""

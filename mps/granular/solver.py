@@ -25,6 +25,7 @@ from mps.granular.particles import ParticleArrays
 from mps.granular.specialised import LAWS, contact_kernel
 from mps.granular.stages import Stage, StageRunner
 from mps.granular.walls import WallSet
+from runout.errors import SimulationError
 
 ENERGY_NAMES = ("kinetic_translational_J", "kinetic_rotational_J", "potential_J", "elastic_J",
                 "dissipated_damping_J", "dissipated_sliding_J", "dissipated_rolling_J", "dissipated_twisting_J")
@@ -190,8 +191,21 @@ class GranularSolver:
         c.update(self.p.x, self.p.radius, force=True)
 
     def step(self, count: int = 1) -> None:
+        """Advance ``count`` steps; a non-finite state at the end stops the run (:func:`check_finite`)."""
         for _ in range(count):
             self.runner.step()
+        self.check_finite()
+
+    def check_finite(self) -> None:
+        """Raise :class:`~runout.errors.SimulationError` (one line) when a position, velocity or spin is
+        not finite: a NaN spreads to every particle it touches and would otherwise run on silently
+        (the displacement check never triggers a rebuild on NaN)."""
+        p = self.p
+        bad = ~(np.isfinite(p.x).all(axis=1) & np.isfinite(p.v).all(axis=1) & np.isfinite(p.w).all(axis=1))
+        if bad.any():
+            raise SimulationError(f"granular run diverged: non-finite position, velocity or spin of "
+                                  f"{int(bad.sum())} of {p.n} particles (first: particle {int(np.argmax(bad))}) "
+                                  f"by step {self.steps} (t = {self.time:.6g} s)")
 
     # -- figures -----------------------------------------------------------------------------------
     def energies(self) -> dict[str, float]:

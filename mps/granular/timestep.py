@@ -148,6 +148,41 @@ def impact_overlaps(table: M.PairTable, dimension: int, law: str, speed_scale: f
     return out
 
 
+def stiffening_needed(table: M.PairTable, dimension: int, law: str, speed_scale: float, gravity: float,
+                      pair: str) -> float:
+    r"""Factor s by which the normal stiffness of ``pair`` (``k_n``, or ``E^*`` for Hertz) must grow for its
+    :func:`impact_overlaps` figure to reach :data:`MAX_IMPACT_OVERLAP` (s <= 1 when it is already stiff
+    enough). The damping ratio is kept, so a contact time shrinks by :math:`1/\sqrt{s}`.
+
+    Linear: :math:`\delta(s) = A/\sqrt{s} + B/s` (impact and static parts); Hertz:
+    :math:`\delta(s) = A s^{-2/5} + B s^{-2/3}`; both decrease monotonically with s, which is found by
+    bisection on :math:`\log s` to a relative 1e-12.
+    """
+    a, b = (table.names.index(n) for n in pair.split("-"))
+    a, b = min(a, b), max(a, b)
+    column = M.HERTZ_COEF if law == "hertz" else None
+
+    def overlap(scale: float) -> float:
+        scaled = M.PairTable(table.materials)
+        scaled.values[:] = table.values
+        for col in ((column,) if column is not None else (M.KN_CONST, M.KN_PER_MASS)):
+            scaled.values[a, b, col] = table.values[a, b, col] * scale
+            scaled.values[b, a, col] = table.values[b, a, col] * scale
+        return impact_overlaps(scaled, dimension, law, speed_scale, gravity)[pair]
+
+    target = MAX_IMPACT_OVERLAP
+    lo, hi = 1e-12, 1e12
+    for _ in range(200):
+        mid = math.sqrt(lo * hi)
+        if overlap(mid) > target:
+            lo = mid
+        else:
+            hi = mid
+        if hi / lo < 1.0 + 1e-12:
+            break
+    return hi
+
+
 def choose_time_step(table: M.PairTable, dimension: int, law: str, modes: tuple[str, ...], *,
                      fraction: float, speed_scale: float, speed_fraction: float = 0.05) -> TimeStep:
     """The time step of a run (see the module docstring).
