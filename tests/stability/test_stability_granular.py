@@ -268,6 +268,23 @@ def test_contacts_too_soft_are_refused_with_one_line():
         Simulation(scene(COLUMN, effects(stiffness=0.1), t_end_s=0.01))
 
 
+def test_a_too_soft_pair_override_is_named():
+    """Grains stiff among themselves (1 ms) but a 50 ms contact with the wall: the message names the
+    override effects.contact.pairs.g-wall.contact_time_s and the wall pair's limit, from
+    v/omega0 exp(-z phi/sqrt(1 - z^2)) + g/omega0^2 = R (m* = m on a wall; to 1e-3)."""
+    tables = effects()
+    tables["contact"]["pairs"] = {"g-wall": {"contact_time_s": 0.05}}
+    with pytest.raises(InputError, match=r"effects\.contact\.pairs\.g-wall\.contact_time_s = 0\.05 is too soft") as err:
+        Simulation(scene(COLUMN, tables, t_end_s=0.01))
+    allowed = float(str(err.value).split("allowed: contact_time_s <= ")[1].split(" s")[0])
+    z = M.damping_ratio(0.5)
+    damped = math.exp(-z * math.atan(math.sqrt(1 - z * z) / z) / math.sqrt(1 - z * z))
+    omega0 = math.sqrt(math.pi ** 2 + math.log(0.5) ** 2) / allowed
+    v = math.sqrt(2 * G * COLUMN["column_height_m"])
+    print("too soft (pair override):", err.value)
+    assert (v / omega0 * damped + G / omega0 ** 2) / R_MIN == pytest.approx(1.0, rel=1e-3)
+
+
 def test_too_soft_hertz_contacts_name_the_modulus_and_its_lower_bound():
     """Hertz, E* = 1 Pa: refused; at the bound it names, the larger of the impact-plus-static overlaps
     of a grain pair and of a grain on the wall, (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) +
