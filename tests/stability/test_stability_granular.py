@@ -109,8 +109,8 @@ def rolling_rate_at_wall_2d(beta: float, tc: float, e: float, radius: float) -> 
 @pytest.mark.parametrize("beta", [5.0, 10.0])
 def test_large_beta_rolling_mode_shortens_the_step_and_the_collapse_stays_balanced(beta):
     """beta = 5 and 10: the rolling mode of a grain on the floor is the stiffest and over-damped, its
-    rate grows like beta^2; the automatic step is 0.05 pi / rate (closed form to 1e-9), 26 times
-    (beta = 5) and 160 times (beta = 10) shorter than the normal mode's. A 97-disk column collapses for
+    rate grows towards beta^2; the automatic step is 0.05 pi / rate (closed form to 1e-9), 4.1 times
+    (beta = 5) and 26 times (beta = 10) shorter than the normal mode's. A 97-disk column collapses for
     0.05 s: finite, energy growth below 1 % of the released potential energy, overlaps below 0.3 R
     (the impact estimate of this contact at the drop speed 0.49 m/s is 0.25 R)."""
     sim = Simulation(scene(COLUMN, effects(beta=beta), t_end_s=0.05))
@@ -220,7 +220,7 @@ def test_very_stiff_column_collapse():
     """contact_time_s = 1e-5 (100 times stiffer than the 1e-3 of the granular tests, dt = 4.9e-7 s):
     0.01 s of the collapse; finite, overlaps below 1 % of a radius; the energy growth is first order in
     the step (ratio 1.6-2.5 from time_step_fraction 0.05 to 0.025) and below 7 % / 4 % of the released
-    (the dense pack rattles: the relative error at a given fraction grows with the stiffness, 0.4 % at
+    (measured: at a given fraction the relative error of this pack grows with the stiffness, 0.4 % at
     1e-3 s, 1.1 % at 1e-4 s, 5.8 % at 1e-5 s)."""
     runs = {}
     for fraction in (0.05, 0.025):
