@@ -3,7 +3,7 @@
 Kernel specialisations are compiled once per (terrain kernel, effect set) in the point-mass model and
 once per law combination in the granular model, so the point-mass cases share one effect set
 (:data:`PM_EFFECTS`) on two terrain kernels (the analytic valley and a DEM through the bicubic
-sampler), and the granular cases use two law combinations.
+sampler), and the granular cases use one law combination.
 """
 
 from __future__ import annotations
