@@ -38,9 +38,19 @@ Points outside the node extent (``x0 <= x <= x0 + (ncols - 1) dx`` and likewise 
 1e-9 cells) get status 1 and NaN values. Valid points (status 0) never return NaN.
 
 ``fparams`` = ``x0, y0, dx, ncols, nrows, 1/dx, tol`` (x0, y0: coordinates of node (0, 0); ncols, nrows:
-node counts of the grid; tol in cells). ``table`` = the node elevations of shape ``(nrows + 2, ncols + 2)``,
-row 0 at the bottom (Landlab order), padded with the ghost ring: node (i, j) is ``table[j + 1, i + 1]``;
-NaN marks nodata.
+node counts of the grid; tol in cells).
+
+Two kernels evaluate the same interpolant (they agree to rounding, ~1e-15 of the elevation):
+
+* :func:`bicubic_kernel` (the reference) on the padded node table of shape ``(nrows + 2, ncols + 2)``,
+  row 0 at the bottom (Landlab order): node (i, j) is ``table[j + 1, i + 1]``; NaN marks nodata. It
+  reads 16 nodes, fills nodata and sums the Keys weights at every call.
+* :func:`bicubic_coeff_kernel` (what :class:`BicubicSampler` offers) on the cell coefficient table of
+  :func:`cell_coefficients`, shape ``((nrows - 1)(ncols - 1), 16)``, built once: for cell (i, j) the
+  16 coefficients of ``z = sum c_{4l+k} t^k s^l`` with the nodata fills already applied (NaN row: a
+  nodata corner, status 2). A call reads one 128-byte row (two cache lines) and evaluates z and its
+  derivatives by Horner's rule: about half the time of the reference along a path (micro-benchmark in
+  docs/pointmass.md §10), for 16 times the memory of the nodes (128 bytes per cell).
 """
 
 from __future__ import annotations
@@ -190,6 +200,155 @@ def bicubic_kernel(fparams, table, x, y):
     return z, zx, zy, zxx, zxy, zyy, 0
 
 
+@numba.njit(cache=True, inline="always")
+def _cubic_coefficients(f0, f1, f2, f3):
+    """Power-basis coefficients of the Keys interpolant of a 4-point line: sum_k c_k t^k = sum_m w_m(t) f_m."""
+    return (f1,
+            0.5 * (f2 - f0),
+            f0 - 2.5 * f1 + 2.0 * f2 - 0.5 * f3,
+            0.5 * (3.0 * (f1 - f2) + f3 - f0))
+
+
+@numba.njit(cache=True)
+def _fill_coefficients(padded, out):
+    """Coefficient table of every cell from the padded node table (see :func:`cell_coefficients`)."""
+    nr = padded.shape[0] - 3
+    nc = padded.shape[1] - 3
+    for j in range(nr):
+        for i in range(nc):
+            row = out[j * nc + i]
+            a11 = padded[j + 1, i + 1]
+            a12 = padded[j + 1, i + 2]
+            a21 = padded[j + 2, i + 1]
+            a22 = padded[j + 2, i + 2]
+            if a11 != a11 or a12 != a12 or a21 != a21 or a22 != a22:
+                for k in range(16):
+                    row[k] = NAN
+                continue
+            a10, a11, a12, a13 = _fill4(padded[j + 1, i], a11, a12, padded[j + 1, i + 3])
+            a20, a21, a22, a23 = _fill4(padded[j + 2, i], a21, a22, padded[j + 2, i + 3])
+            a00, a10, a20, a30 = _fill4(padded[j, i], a10, a20, padded[j + 3, i])
+            a01, a11, a21, a31 = _fill4(padded[j, i + 1], a11, a21, padded[j + 3, i + 1])
+            a02, a12, a22, a32 = _fill4(padded[j, i + 2], a12, a22, padded[j + 3, i + 2])
+            a03, a13, a23, a33 = _fill4(padded[j, i + 3], a13, a23, padded[j + 3, i + 3])
+            # along t (x) in each stencil row, then along s (y) for each power of t
+            r00, r01, r02, r03 = _cubic_coefficients(a00, a01, a02, a03)
+            r10, r11, r12, r13 = _cubic_coefficients(a10, a11, a12, a13)
+            r20, r21, r22, r23 = _cubic_coefficients(a20, a21, a22, a23)
+            r30, r31, r32, r33 = _cubic_coefficients(a30, a31, a32, a33)
+            row[0], row[4], row[8], row[12] = _cubic_coefficients(r00, r10, r20, r30)
+            row[1], row[5], row[9], row[13] = _cubic_coefficients(r01, r11, r21, r31)
+            row[2], row[6], row[10], row[14] = _cubic_coefficients(r02, r12, r22, r32)
+            row[3], row[7], row[11], row[15] = _cubic_coefficients(r03, r13, r23, r33)
+
+
+def aligned_empty(shape) -> np.ndarray:
+    """An uninitialised C-contiguous float64 array whose data starts on a 64-byte (cache-line) boundary."""
+    n = int(np.prod(shape))
+    raw = np.empty(n + 8)
+    start = (-raw.ctypes.data % 64) // 8
+    return raw[start:start + n].reshape(shape)
+
+
+def cell_coefficients(padded: np.ndarray) -> np.ndarray:
+    r"""Coefficient table of the bicubic interpolant, one row of 16 per cell.
+
+    Row ``j (ncols - 1) + i`` holds, for cell ``(i, j)``, the coefficients ``c[4 l + k]`` of
+
+    .. math::
+
+        z(t, s) = \sum_{l=0}^{3} \sum_{k=0}^{3} c_{4l+k}\, t^k s^l
+
+    in the local coordinates of the cell, equal to the Keys sum of :func:`bicubic_kernel` over the
+    4 x 4 stencil with its nodata fills (so it is the same interpolant, to rounding). A cell with a
+    nodata corner has a row of NaN. ``padded``: the table of :func:`pad_table`.
+    """
+    padded = np.ascontiguousarray(padded, dtype=np.float64)
+    ncells = (padded.shape[0] - 3) * (padded.shape[1] - 3)
+    out = aligned_empty((ncells, 16))      # 64-byte aligned rows: one cell is exactly two cache lines
+    _fill_coefficients(padded, out)
+    return out
+
+
+@numba.njit(cache=True, inline="always")
+def _cell_in(u, n):
+    """:func:`_cell` for a u already inside ``[-tol, n - 1 + tol]``: truncation is the floor for u >= 0 and
+    gives 0 for -1 < u < 0 (the lower clamp), so only the upper clamp is left (same i and t, fewer steps)."""
+    i = min(int(u), n - 2)
+    return i, u - i
+
+
+@numba.njit(cache=True, inline="always", fastmath={"contract"})
+def _coeff_eval(fparams, table, x, y):
+    """Body of :func:`bicubic_coeff_kernel` (inlined into the point-mass step)."""
+    inv_dx = fparams[5]
+    tol = fparams[6]
+    ncols = int(fparams[3])
+    nrows = int(fparams[4])
+    u = (x - fparams[0]) * inv_dx
+    v = (y - fparams[1]) * inv_dx
+    if not (-tol <= u <= ncols - 1 + tol and -tol <= v <= nrows - 1 + tol):
+        return NAN, NAN, NAN, NAN, NAN, NAN, 1
+    i, t = _cell_in(u, ncols)
+    j, s = _cell_in(v, nrows)
+    k = j * (ncols - 1) + i
+    c00 = table[k, 0]
+    if c00 != c00:
+        return NAN, NAN, NAN, NAN, NAN, NAN, 2
+    # Estrin's scheme (short dependency chains; each line is one fused multiply-add where available)
+    t2 = t * t
+    tt2 = 2.0 * t
+    t23 = 3.0 * t2
+    tt6 = 6.0 * t
+    s2 = s * s
+    ss2 = 2.0 * s
+    s23 = 3.0 * s2
+    ss6 = 6.0 * s
+    # along t: value a_l, first b_l and second e_l derivative of each s-power l
+    c1, c2, c3 = table[k, 1], table[k, 2], table[k, 3]
+    a0 = (c00 + c1 * t) + t2 * (c2 + c3 * t)
+    b0 = (c1 + c2 * tt2) + c3 * t23
+    e0 = 2.0 * c2 + c3 * tt6
+    c0, c1, c2, c3 = table[k, 4], table[k, 5], table[k, 6], table[k, 7]
+    a1 = (c0 + c1 * t) + t2 * (c2 + c3 * t)
+    b1 = (c1 + c2 * tt2) + c3 * t23
+    e1 = 2.0 * c2 + c3 * tt6
+    c0, c1, c2, c3 = table[k, 8], table[k, 9], table[k, 10], table[k, 11]
+    a2 = (c0 + c1 * t) + t2 * (c2 + c3 * t)
+    b2 = (c1 + c2 * tt2) + c3 * t23
+    e2 = 2.0 * c2 + c3 * tt6
+    c0, c1, c2, c3 = table[k, 12], table[k, 13], table[k, 14], table[k, 15]
+    a3 = (c0 + c1 * t) + t2 * (c2 + c3 * t)
+    b3 = (c1 + c2 * tt2) + c3 * t23
+    e3 = 2.0 * c2 + c3 * tt6
+    # along s
+    z = (a0 + a1 * s) + s2 * (a2 + a3 * s)
+    zs = (a1 + a2 * ss2) + a3 * s23
+    zss = 2.0 * a2 + a3 * ss6
+    zt = (b0 + b1 * s) + s2 * (b2 + b3 * s)
+    zts = (b1 + b2 * ss2) + b3 * s23
+    ztt = (e0 + e1 * s) + s2 * (e2 + e3 * s)
+    inv2 = inv_dx * inv_dx
+    return z, zt * inv_dx, zs * inv_dx, ztt * inv2, zts * inv2, zss * inv2, 0
+
+
+@numba.njit(cache=True)
+def bicubic_coeff_kernel(fparams, table, x, y):
+    """Scalar bicubic kernel on the cell coefficient table (:func:`cell_coefficients`).
+
+    Same interpolant, domain test and status codes as :func:`bicubic_kernel` (to rounding): one cell
+    row of 16 coefficients is read and ``z = sum c_{4l+k} t^k s^l`` and its derivatives are evaluated
+    by Estrin's scheme (fused multiply-adds allowed: ``fastmath={"contract"}``, no other relaxation).
+    ``fparams`` as for :func:`bicubic_kernel`; ``table`` of shape ((nrows - 1)(ncols - 1), 16).
+    Hot kernels inline the body through :data:`INLINE_BODIES`.
+    """
+    return _coeff_eval(fparams, table, x, y)
+
+
+#: Inlinable bodies of terrain kernels (the point-mass step inlines them instead of calling the kernel)
+INLINE_BODIES = {bicubic_coeff_kernel: _coeff_eval}
+
+
 class BicubicSampler(SurfaceEvaluator):
     """Bicubic (Keys, a = -1/2) evaluator of gridded elevations with exact derivatives of the interpolant.
 
@@ -222,13 +381,16 @@ class BicubicSampler(SurfaceEvaluator):
                              "at least 2 x 2 nodes")
         data[~np.isfinite(data)] = np.nan
         nodes = data
-        data = pad_table(nodes)
-        data.setflags(write=False)
+        padded = pad_table(nodes)
+        padded.setflags(write=False)
+        coefficients = cell_coefficients(padded)
+        coefficients.setflags(write=False)
         x0 = as_finite(owner, "x0_m", x0_m)
         y0 = as_finite(owner, "y0_m", y0_m)
         dx = as_positive(owner, "spacing_m", spacing_m)
         nrows, ncols = nodes.shape
-        self._table = data
+        self._padded = padded
+        self._table = coefficients
         self._fparams = np.array([x0, y0, dx, ncols, nrows, 1.0 / dx, EDGE_TOL_CELLS], dtype=np.float64)
         self._fparams.setflags(write=False)
         self._bounds = (x0, x0 + (ncols - 1) * dx, y0, y0 + (nrows - 1) * dx)
@@ -267,8 +429,8 @@ class BicubicSampler(SurfaceEvaluator):
 
     @property
     def kernel(self):
-        """The scalar :func:`bicubic_kernel`."""
-        return bicubic_kernel
+        """The scalar :func:`bicubic_coeff_kernel` (on the cell coefficients of :attr:`table`)."""
+        return bicubic_coeff_kernel
 
     @property
     def fparams(self) -> np.ndarray:
@@ -277,13 +439,18 @@ class BicubicSampler(SurfaceEvaluator):
 
     @property
     def table(self) -> np.ndarray:
-        """Read-only padded node table, shape (nrows + 2, ncols + 2), row 0 at the bottom, NaN = nodata."""
+        """Read-only cell coefficient table of :func:`cell_coefficients`, shape ((nrows - 1)(ncols - 1), 16)."""
         return self._table
+
+    @property
+    def padded(self) -> np.ndarray:
+        """Read-only padded node table of :func:`bicubic_kernel`, shape (nrows + 2, ncols + 2), NaN = nodata."""
+        return self._padded
 
     @property
     def nodes(self) -> np.ndarray:
         """Read-only view of the node elevations, shape (nrows, ncols), row 0 at the bottom."""
-        return self._table[1:-1, 1:-1]
+        return self._padded[1:-1, 1:-1]
 
     @property
     def bounds(self) -> tuple[float, float, float, float]:

@@ -10,7 +10,8 @@ would never hit across processes):
   call (:func:`slot_friction`, ...) resolves to the function of the active effect that fills the slot,
   or to its no-op (:mod:`runout.pointmass.slots`). No branch on effects is left in the machine code.
 * ``tcode``: the index of a known terrain kernel in :data:`TERRAIN_KERNELS` (analytic formulas and the
-  bicubic DEM sampler of ``dem_terrains``); any other evaluator kernel (docs/CONTRACTS.md protocol) may
+  bicubic DEM kernels of ``dem_terrains``: the reference on the node table and the coefficient kernel
+  that ``BicubicSampler`` offers); any other evaluator kernel (docs/CONTRACTS.md protocol) may
   be passed itself and is specialised the same way (compiled once per process).
 
 :func:`resolve_slot` is the same resolution in Python: the model exposes the exact functions compiled
@@ -30,15 +31,23 @@ from dem_terrains.analytic.hockey_stick import hockey_stick_kernel
 from dem_terrains.analytic.inclined_plane import inclined_plane_kernel
 from dem_terrains.analytic.parabola import parabola_kernel
 from dem_terrains.analytic.parabolic_valley import parabolic_valley_kernel
-from dem_terrains.sampler import bicubic_kernel
+from dem_terrains.sampler import INLINE_BODIES, bicubic_coeff_kernel, bicubic_kernel
 from runout.pointmass.slots import NOOPS, SLOT_NAMES
 
 #: Terrain kernels with a stable code (their index); keep the order, append new ones at the end.
 TERRAIN_KERNELS = (bicubic_kernel, flat_kernel, inclined_plane_kernel, parabolic_valley_kernel,
-                   parabola_kernel, hockey_stick_kernel, bowl_kernel)
+                   parabola_kernel, hockey_stick_kernel, bowl_kernel, bicubic_coeff_kernel)
+
+#: Terrain kernels that read their ``table`` (DEM samplers); the others get an empty tuple
+TABLE_KERNELS = (bicubic_kernel, bicubic_coeff_kernel)
 
 #: ``ecode`` bit selecting the counting variants of the effect functions
 COUNTING_BIT = 1 << 20
+
+
+def uses_table(kernel) -> bool:
+    """Whether a terrain kernel reads its table (a DEM sampler), so that the model must pass it."""
+    return any(known is kernel for known in TABLE_KERNELS)
 
 
 def terrain_code(kernel):
@@ -104,20 +113,23 @@ def _data_pointer(typingctx, arr):
 
 
 def table_view(tb):
-    """The terrain table as an array view without a reference count (numba only).
+    """The 2-D terrain table as the scalars ``(data pointer, rows, columns)`` (numba only).
 
-    An array passed down the (not inlined) calls of a step costs two atomic reference-count updates
-    per call; a view made with ``numba.carray`` carries no meminfo, so those updates become no-ops.
-    The caller keeps the table alive for the duration of the kernel call. Tuples pass through.
+    An array passed down the (not inlined) calls of a step costs reference-count calls on entry and
+    exit of every call (no-ops for a meminfo-less ``numba.carray`` view, but still calls, which spill
+    the floating-point registers around them). The pointer triple crosses calls as three plain
+    scalars; :func:`terrain` rebuilds a ``carray`` view right at the kernel (inlined into the step, see
+    :func:`terrain_inline`). The caller keeps the table alive for the duration of the kernel call.
+    Tuples (the empty table of analytic terrains) pass through.
     """
     raise NotImplementedError("numba-only dispatch")
 
 
 @overload(table_view, jit_options={"cache": True})
 def _ol_table_view(tb):
-    if isinstance(tb, types.Array):
+    if isinstance(tb, types.Array) and tb.ndim == 2:
         def view(tb):
-            return carray(_data_pointer(tb), tb.shape)
+            return _data_pointer(tb), tb.shape[0], tb.shape[1]
         return view
 
     def same(tb):
@@ -132,17 +144,50 @@ def _literal(code, what):
 
 
 def terrain(tcode, fp, tb, x, y):
-    """Evaluate the terrain ``tcode`` at (x, y) (numba only)."""
+    """Evaluate the terrain ``tcode`` at (x, y) (numba only); ``tb``: a table, or a :func:`table_view`."""
     raise NotImplementedError("numba-only dispatch")
+
+
+def terrain_inline(tcode, fp, tb, x, y):
+    """:func:`terrain` inlined into the caller's numba IR (numba only; used once, in the step's right-hand side).
+
+    A kernel with an inlinable body (``dem_terrains.sampler.INLINE_BODIES``) is inlined with it, so the
+    DEM evaluation costs no call. Only the right-hand side uses it: inlining into every caller would
+    lengthen the compile of every kernel specialisation.
+    """
+    raise NotImplementedError("numba-only dispatch")
+
+
+def _is_view(tb):
+    return isinstance(tb, types.BaseTuple) and len(tb) == 3 and isinstance(tb[0], types.CPointer)
 
 
 @overload(terrain, jit_options={"cache": True})
 def _ol_terrain(tcode, fp, tb, x, y):
+    return _terrain_impl(tcode, fp, tb, x, y)
+
+
+@overload(terrain_inline, inline="always", jit_options={"cache": True})
+def _ol_terrain_inline(tcode, fp, tb, x, y):
+    return _terrain_impl(tcode, fp, tb, x, y)
+
+
+def _terrain_impl(tcode, fp, tb, x, y):
     if isinstance(tcode, types.Dispatcher):
+        if _is_view(tb):
+            def call_view(tcode, fp, tb, x, y):
+                return tcode(fp, carray(tb[0], (tb[1], tb[2])), x, y)
+            return call_view
+
         def call(tcode, fp, tb, x, y):
             return tcode(fp, tb, x, y)
         return call
     kernel = TERRAIN_KERNELS[_literal(tcode, "tcode")]
+    kernel = INLINE_BODIES.get(kernel, kernel)
+    if _is_view(tb):
+        def impl_view(tcode, fp, tb, x, y):
+            return kernel(fp, carray(tb[0], (tb[1], tb[2])), x, y)
+        return impl_view
 
     def impl(tcode, fp, tb, x, y):
         return kernel(fp, tb, x, y)

@@ -35,7 +35,7 @@ from runout.pointmass.dispatch import (
     slot_normal_force,
     slot_turbulent_drag,
     slot_viscous_drag,
-    terrain,
+    terrain_inline,
 )
 from runout.pointmass.layout import GRAVITY
 
@@ -75,7 +75,7 @@ def rhs(x, y, u, w, mass, ru, rw, tcode, fp, tb, cnt, prm, ecode):
         deceleration ``mu N / M``; the rate of change of the speed; the speed-proportional deceleration
         coefficient ``b' = b + k_m`` (1/s) and ``c`` (1/m), for the final approach to a stop.
     """
-    z, p, q, pxx, pxy, pyy, status = terrain(tcode, fp, tb, x, y)
+    z, p, q, pxx, pxy, pyy, status = terrain_inline(tcode, fp, tb, x, y)
     if status != 0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, z, 0.0, 0.0, 0.0, status, 0.0, 0.0, 0.0, 0.0
     w2 = 1.0 + p * p + q * q

@@ -15,9 +15,10 @@ from typing import Mapping
 
 import numpy as np
 
+from dem_terrains.sampler import aligned_empty
 from runout.errors import InputError
 from runout.pointmass import layout as L
-from runout.pointmass.dispatch import COUNTING_BIT, effect_mask, resolve_slot, terrain_code
+from runout.pointmass.dispatch import COUNTING_BIT, effect_mask, resolve_slot, terrain_code, uses_table
 from runout.pointmass.slots import NOOPS, SLOT_NAMES
 
 #: records of member 0 are taken at most this many (a larger need reruns member 0 once)
@@ -196,7 +197,11 @@ class PointMassModel:
                              f"{getattr(surface.kernel, '__name__', surface.kernel)!r} the model does not know; "
                              f"supported: {', '.join(k.__name__ for k in TERRAIN_KERNELS)}")
         self.tcode = code
-        self.table = np.array(surface.table, dtype=np.float64, order="C") if code == 0 else ()
+        self.table = ()
+        if uses_table(surface.kernel):
+            # a writable copy whose rows keep the cache-line alignment of the sampler's coefficient table
+            self.table = aligned_empty(np.shape(surface.table))
+            self.table[...] = surface.table
         self.fparams = np.ascontiguousarray(surface.fparams, dtype=np.float64)
         grid = terrain.grid
         x0, y0 = (float(v) for v in grid.xy_of_lower_left)
