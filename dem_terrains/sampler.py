@@ -48,9 +48,9 @@ Two kernels evaluate the same interpolant (they agree to rounding, ~1e-15 of the
 * :func:`bicubic_coeff_kernel` (what :class:`BicubicSampler` offers) on the cell coefficient table of
   :func:`cell_coefficients`, shape ``((nrows - 1)(ncols - 1), 16)``, built once: for cell (i, j) the
   16 coefficients of ``z = sum c_{4l+k} t^k s^l`` with the nodata fills already applied (NaN row: a
-  nodata corner, status 2). A call reads one 128-byte row (two cache lines) and evaluates z and its
-  derivatives by Horner's rule: about half the time of the reference along a path (micro-benchmark in
-  docs/pointmass.md §10), for 16 times the memory of the nodes (128 bytes per cell).
+  nodata corner, status 2). A call reads one 64-byte-aligned 128-byte row (two cache lines) and
+  evaluates z and its derivatives by Estrin's scheme (short dependency chains), with no fill branch;
+  the table costs 16 times the memory of the nodes (128 bytes per cell). Figures: docs/pointmass.md §10.
 """
 
 from __future__ import annotations
@@ -278,7 +278,7 @@ def _cell_in(u, n):
     return i, u - i
 
 
-@numba.njit(cache=True, inline="always", fastmath={"contract"})
+@numba.njit(cache=True, inline="always")
 def _coeff_eval(fparams, table, x, y):
     """Body of :func:`bicubic_coeff_kernel` (inlined into the point-mass step)."""
     inv_dx = fparams[5]
@@ -295,7 +295,7 @@ def _coeff_eval(fparams, table, x, y):
     c00 = table[k, 0]
     if c00 != c00:
         return NAN, NAN, NAN, NAN, NAN, NAN, 2
-    # Estrin's scheme (short dependency chains; each line is one fused multiply-add where available)
+    # Estrin's scheme: short dependency chains (the evaluations of an RK4 step are latency-bound)
     t2 = t * t
     tt2 = 2.0 * t
     t23 = 3.0 * t2
@@ -338,7 +338,7 @@ def bicubic_coeff_kernel(fparams, table, x, y):
 
     Same interpolant, domain test and status codes as :func:`bicubic_kernel` (to rounding): one cell
     row of 16 coefficients is read and ``z = sum c_{4l+k} t^k s^l`` and its derivatives are evaluated
-    by Estrin's scheme (fused multiply-adds allowed: ``fastmath={"contract"}``, no other relaxation).
+    by Estrin's scheme (plain IEEE arithmetic, no fastmath: the same bits wherever it is compiled or inlined).
     ``fparams`` as for :func:`bicubic_kernel`; ``table`` of shape ((nrows - 1)(ncols - 1), 16).
     Hot kernels inline the body through :data:`INLINE_BODIES`.
     """

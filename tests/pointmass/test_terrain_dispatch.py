@@ -1,0 +1,49 @@
+"""Terrain codes of the point-mass kernels: stable codes, the DEM path on the cell coefficient table.
+
+No kernel is compiled here (the models are built, not run): the DEM runs of test_dem.py and the other
+suites run the step these tests set up.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from landlab import RasterModelGrid
+
+from dem_terrains import BicubicSampler, ParabolicValley, Terrain
+from dem_terrains.raster import grid_transform
+from dem_terrains.sampler import bicubic_coeff_kernel, bicubic_kernel
+from runout.pointmass.dispatch import TERRAIN_KERNELS, terrain_code, uses_table
+from runout.pointmass.model import Numerics, PointMassModel
+
+
+def _model(surface, grid):
+    return PointMassModel(Terrain(grid, surface, transform=grid_transform(grid)), {}, Numerics())
+
+
+def test_terrain_codes_are_stable_and_the_sampler_uses_the_coefficient_kernel():
+    assert TERRAIN_KERNELS[0] is bicubic_kernel                    # the reference keeps code 0
+    assert TERRAIN_KERNELS.index(bicubic_coeff_kernel) == len(TERRAIN_KERNELS) - 1 == 7   # appended
+    s = BicubicSampler(np.zeros((3, 4)), x0_m=0.0, y0_m=0.0, spacing_m=1.0)
+    assert s.kernel is bicubic_coeff_kernel and terrain_code(s.kernel) == 7
+    assert uses_table(bicubic_kernel) and uses_table(bicubic_coeff_kernel)
+    assert not uses_table(ParabolicValley(length_m=100, width_m=50, slope_deg=30, curvature_per_m=0.01,
+                                          spacing_m=10.0).kernel)
+
+
+def test_dem_model_passes_an_aligned_copy_of_the_coefficient_table():
+    rng = np.random.default_rng(40)
+    grid = RasterModelGrid((6, 7), xy_spacing=5.0, xy_of_lower_left=(100.0, 200.0))
+    grid.add_field("topographic__elevation", rng.normal(300.0, 2.0, grid.number_of_nodes), at="node")
+    surface = BicubicSampler.from_grid(grid)
+    model = _model(surface, grid)
+    assert model.tcode == 7
+    assert model.table.shape == (5 * 6, 16) and model.table.flags.writeable and model.table.flags.c_contiguous
+    assert model.table.ctypes.data % 64 == 0
+    np.testing.assert_array_equal(model.table, surface.table)
+    np.testing.assert_array_equal(model.fparams, surface.fparams)
+
+
+def test_analytic_model_passes_no_table():
+    valley = ParabolicValley(length_m=100, width_m=50, slope_deg=30, curvature_per_m=0.01, spacing_m=10.0)
+    model = _model(valley, valley.to_grid())
+    assert model.table == () and model.tcode == 3
