@@ -42,15 +42,19 @@ node counts of the grid; tol in cells).
 
 Two kernels evaluate the same interpolant (they agree to rounding, ~1e-15 of the elevation):
 
-* :func:`bicubic_kernel` (the reference) on the padded node table of shape ``(nrows + 2, ncols + 2)``,
-  row 0 at the bottom (Landlab order): node (i, j) is ``table[j + 1, i + 1]``; NaN marks nodata. It
-  reads 16 nodes, fills nodata and sums the Keys weights at every call.
-* :func:`bicubic_coeff_kernel` (what :class:`BicubicSampler` offers) on the cell coefficient table of
-  :func:`cell_coefficients`, shape ``((nrows - 1)(ncols - 1), 16)``, built once: for cell (i, j) the
+* :func:`bicubic_kernel` (the reference, :class:`BicubicSampler`'s ``kernel``) on the padded node table
+  of shape ``(nrows + 2, ncols + 2)``, row 0 at the bottom (Landlab order): node (i, j) is
+  ``table[j + 1, i + 1]``; NaN marks nodata. It reads 16 nodes, fills nodata and sums the Keys weights
+  at every call.
+* :func:`bicubic_coeff_kernel` (``BicubicSampler.fast_evaluator``, used by the point-mass step) on the
+  cell coefficient table of :func:`cell_coefficients`, shape ``((nrows - 1)(ncols - 1), 16)``, built
+  once: for cell (i, j) the
   16 coefficients of ``z = sum c_{4l+k} t^k s^l`` with the nodata fills already applied (NaN row: a
   nodata corner, status 2). A call reads one 64-byte-aligned 128-byte row (two cache lines) and
   evaluates z and its derivatives by Estrin's scheme (short dependency chains), with no fill branch;
-  the table costs 16 times the memory of the nodes (128 bytes per cell). Figures: docs/pointmass.md §10.
+  the table costs 16 times the memory of the nodes (128 bytes per cell). Along a path it is faster; for
+  scattered points over a large DEM the compact node table wins (cache and TLB misses), which is why
+  ``BicubicSampler.kernel`` stays the reference. Figures: docs/pointmass.md §10.
 """
 
 from __future__ import annotations
@@ -383,14 +387,12 @@ class BicubicSampler(SurfaceEvaluator):
         nodes = data
         padded = pad_table(nodes)
         padded.setflags(write=False)
-        coefficients = cell_coefficients(padded)
-        coefficients.setflags(write=False)
         x0 = as_finite(owner, "x0_m", x0_m)
         y0 = as_finite(owner, "y0_m", y0_m)
         dx = as_positive(owner, "spacing_m", spacing_m)
         nrows, ncols = nodes.shape
         self._padded = padded
-        self._table = coefficients
+        self._fast = None
         self._fparams = np.array([x0, y0, dx, ncols, nrows, 1.0 / dx, EDGE_TOL_CELLS], dtype=np.float64)
         self._fparams.setflags(write=False)
         self._bounds = (x0, x0 + (ncols - 1) * dx, y0, y0 + (nrows - 1) * dx)
@@ -429,8 +431,8 @@ class BicubicSampler(SurfaceEvaluator):
 
     @property
     def kernel(self):
-        """The scalar :func:`bicubic_coeff_kernel` (on the cell coefficients of :attr:`table`)."""
-        return bicubic_coeff_kernel
+        """The scalar :func:`bicubic_kernel` (on the padded node table :attr:`table`)."""
+        return bicubic_kernel
 
     @property
     def fparams(self) -> np.ndarray:
@@ -439,13 +441,20 @@ class BicubicSampler(SurfaceEvaluator):
 
     @property
     def table(self) -> np.ndarray:
-        """Read-only cell coefficient table of :func:`cell_coefficients`, shape ((nrows - 1)(ncols - 1), 16)."""
-        return self._table
+        """Read-only padded node table, shape (nrows + 2, ncols + 2), row 0 at the bottom, NaN = nodata."""
+        return self._padded
 
     @property
-    def padded(self) -> np.ndarray:
-        """Read-only padded node table of :func:`bicubic_kernel`, shape (nrows + 2, ncols + 2), NaN = nodata."""
-        return self._padded
+    def fast_evaluator(self) -> "CellCoefficientEvaluator":
+        """The same interpolant on the cell coefficient table (:func:`bicubic_coeff_kernel`), for hot loops.
+
+        Built on first use and kept (128 bytes per cell, 16 times the node table). Faster along paths
+        (the point-mass step); for scattered points over a large DEM the compact node table of
+        :attr:`kernel` is faster (fewer cache and TLB misses), so :meth:`evaluate` keeps the reference.
+        """
+        if self._fast is None:
+            self._fast = CellCoefficientEvaluator(self)
+        return self._fast
 
     @property
     def nodes(self) -> np.ndarray:
@@ -471,3 +480,47 @@ class BicubicSampler(SurfaceEvaluator):
         nrows, ncols = self.nodes.shape
         return (f"BicubicSampler(name={self._name!r}, shape=({nrows}, {ncols}), "
                 f"x0_m={self._bounds[0]!r}, y0_m={self._bounds[2]!r}, spacing_m={self._spacing_m!r})")
+
+
+class CellCoefficientEvaluator(SurfaceEvaluator):
+    """Evaluator protocol of :func:`bicubic_coeff_kernel` for a :class:`BicubicSampler` (its ``fast_evaluator``).
+
+    ``kernel``, ``fparams`` (those of the sampler), ``table`` (read-only :func:`cell_coefficients` of the
+    sampler's padded table), ``bounds``, ``spacing_m`` and ``name`` as for the sampler.
+    """
+
+    def __init__(self, sampler: BicubicSampler):
+        table = cell_coefficients(sampler.table)
+        table.setflags(write=False)
+        self._table = table
+        self._sampler = sampler
+
+    @property
+    def kernel(self):
+        """The scalar :func:`bicubic_coeff_kernel`."""
+        return bicubic_coeff_kernel
+
+    @property
+    def fparams(self) -> np.ndarray:
+        """The sampler's read-only ``fparams``."""
+        return self._sampler.fparams
+
+    @property
+    def table(self) -> np.ndarray:
+        """Read-only cell coefficient table, shape ((nrows - 1)(ncols - 1), 16)."""
+        return self._table
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """The sampler's node extent ``(xmin, xmax, ymin, ymax)`` (m)."""
+        return self._sampler.bounds
+
+    @property
+    def spacing_m(self) -> float:
+        """Node spacing (m)."""
+        return self._sampler.spacing_m
+
+    @property
+    def name(self) -> str:
+        """Short name."""
+        return self._sampler.name

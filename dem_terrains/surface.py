@@ -5,7 +5,7 @@ Every terrain surface, analytic or sampled from a DEM, is described by three att
 
     kernel(fparams, table, x, y) -> (z, zx, zy, zxx, zxy, zyy, status)
     fparams   # 1-D float64 array of scalar parameters
-    table     # 2-D float64 array (a DEM sampler's data, e.g. cell coefficients, or a (1, 1) dummy for analytic surfaces)
+    table     # 2-D float64 array (DEM elevations, or a (1, 1) dummy for analytic surfaces)
 
 ``status`` is 0 inside and valid, 1 outside the domain, 2 in or next to nodata. Whenever
 ``status != 0`` every returned value is NaN, so a caller that forgets to check cannot silently use it.

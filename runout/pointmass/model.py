@@ -189,6 +189,8 @@ class PointMassModel:
         self.counting = bool(counting)
         self.ecode = effect_mask(self.effects, counting=self.counting)
         surface = terrain.surface
+        # a DEM sampler's evaluator for hot loops (the same interpolant on cell coefficients), if it has one
+        surface = getattr(surface, "fast_evaluator", surface)
         code = terrain_code(surface.kernel)
         if not isinstance(code, int):
             from runout.pointmass.dispatch import TERRAIN_KERNELS

@@ -1,8 +1,9 @@
 """Cell coefficient kernel: the same interpolant as the reference bicubic kernel, status for status.
 
-The reference, :func:`dem_terrains.sampler.bicubic_kernel`, sums the Keys weights over the padded node
-table (with the nodata fills) at every call; :func:`bicubic_coeff_kernel`, which ``BicubicSampler``
-offers, evaluates precomputed power-basis coefficients per cell. Tolerance: 1e-12 of the scale of each
+The reference, :func:`dem_terrains.sampler.bicubic_kernel` (``BicubicSampler.kernel``), sums the Keys
+weights over the padded node table (with the nodata fills) at every call; :func:`bicubic_coeff_kernel`
+(``BicubicSampler.fast_evaluator``, used by the point-mass step) evaluates precomputed power-basis
+coefficients per cell. Tolerance: 1e-12 of the scale of each
 quantity (elevation range, range / dx, range / dx^2), i.e. rounding: both are evaluations of one
 polynomial per cell with different operation orders.
 """
@@ -20,8 +21,10 @@ RTOL = 1e-12
 
 
 def both(s, x, y):
-    ref = evaluate_points(bicubic_kernel, s.fparams, s.padded, x, y)
-    got = evaluate_points(bicubic_coeff_kernel, s.fparams, s.table, x, y)
+    fast = s.fast_evaluator
+    assert fast.kernel is bicubic_coeff_kernel and fast.fparams is s.fparams
+    ref = evaluate_points(bicubic_kernel, s.fparams, s.table, x, y)
+    got = evaluate_points(bicubic_coeff_kernel, fast.fparams, fast.table, x, y)
     return ref, got
 
 
@@ -105,7 +108,7 @@ def test_reproduces_biquadratic_and_bicubic_in_x_surfaces():
     s = BicubicSampler(c[0] * X**2 + c[1] * X * Y + c[2] * Y**2 + c[3] * X + c[4] * Y + c[5],
                        x0_m=0.0, y0_m=0.0, spacing_m=3.0)
     x, y = rng.uniform(0, 33, 3000), rng.uniform(0, 24, 3000)
-    got = s.evaluate(x, y)
+    got = s.fast_evaluator.evaluate(x, y)
     assert np.all(got.status == 0)
     np.testing.assert_allclose(got.z, c[0] * x**2 + c[1] * x * y + c[2] * y**2 + c[3] * x + c[4] * y + c[5],
                                rtol=0, atol=1e-11)
@@ -121,7 +124,8 @@ def test_coefficient_table_layout():
     z = rng.normal(0.0, 1.0, (4, 6))
     z[2, 3] = np.nan
     s = BicubicSampler(z, x0_m=0.0, y0_m=0.0, spacing_m=1.0)
-    table = s.table
+    table = s.fast_evaluator.table
+    assert s.fast_evaluator is s.fast_evaluator                # built once
     assert table.shape == (3 * 5, 16) and table.dtype == np.float64 and table.flags.c_contiguous
     assert not table.flags.writeable
     assert table.ctypes.data % 64 == 0                 # each cell row is two whole cache lines

@@ -7,7 +7,7 @@ import pytest
 from landlab import RasterModelGrid
 
 from dem_terrains import BicubicSampler, Bowl, ParabolicValley
-from dem_terrains.sampler import bicubic_coeff_kernel, pad_table
+from dem_terrains.sampler import bicubic_kernel, pad_table
 from runout.errors import InputError
 
 
@@ -139,9 +139,9 @@ def test_kernel_and_evaluate_agree_bit_for_bit():
     s = BicubicSampler(table, x0_m=10.0, y0_m=20.0, spacing_m=3.0)
     x, y = rng.uniform(5, 40, 500), rng.uniform(15, 45, 500)
     got = s.evaluate(x, y)
-    assert s.kernel is bicubic_coeff_kernel
+    assert s.kernel is bicubic_kernel
     for k in range(x.size):
-        ref = bicubic_coeff_kernel(s.fparams, s.table, x[k], y[k])
+        ref = bicubic_kernel(s.fparams, s.table, x[k], y[k])
         np.testing.assert_array_equal(np.array([float(a[k]) for a in got[:6]]), np.array(ref[:6]))
         assert int(got.status[k]) == ref[6]
 
@@ -150,8 +150,7 @@ def test_fparams_and_table_layout():
     table = np.arange(12.0).reshape(3, 4)
     s = BicubicSampler(table, x0_m=1.0, y0_m=2.0, spacing_m=0.5)
     np.testing.assert_array_equal(s.fparams[:5], [1.0, 2.0, 0.5, 4.0, 3.0])
-    assert s.padded.shape == (5, 6)
-    assert s.table.shape == (2 * 3, 16)                               # one row of coefficients per cell
+    assert s.table.shape == (5, 6)
     np.testing.assert_array_equal(s.nodes, table)
     padded = pad_table(table)
     np.testing.assert_allclose(padded[1:-1, 0], 2 * table[:, 0] - table[:, 1] + 0 * table[:, 2])  # linear data

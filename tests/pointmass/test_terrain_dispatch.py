@@ -1,4 +1,4 @@
-"""Terrain codes of the point-mass kernels: stable codes, the DEM path on the cell coefficient table.
+"""Terrain codes of the point-mass kernels: stable codes, the DEM path on the sampler's cell coefficient table.
 
 No kernel is compiled here (the models are built, not run): the DEM runs of test_dem.py and the other
 suites run the step these tests set up.
@@ -24,7 +24,8 @@ def test_terrain_codes_are_stable_and_the_sampler_uses_the_coefficient_kernel():
     assert TERRAIN_KERNELS[0] is bicubic_kernel                    # the reference keeps code 0
     assert TERRAIN_KERNELS.index(bicubic_coeff_kernel) == len(TERRAIN_KERNELS) - 1 == 7   # appended
     s = BicubicSampler(np.zeros((3, 4)), x0_m=0.0, y0_m=0.0, spacing_m=1.0)
-    assert s.kernel is bicubic_coeff_kernel and terrain_code(s.kernel) == 7
+    assert s.kernel is bicubic_kernel and terrain_code(s.kernel) == 0
+    assert s.fast_evaluator.kernel is bicubic_coeff_kernel and terrain_code(s.fast_evaluator.kernel) == 7
     assert uses_table(bicubic_kernel) and uses_table(bicubic_coeff_kernel)
     assert not uses_table(ParabolicValley(length_m=100, width_m=50, slope_deg=30, curvature_per_m=0.01,
                                           spacing_m=10.0).kernel)
@@ -39,7 +40,7 @@ def test_dem_model_passes_an_aligned_copy_of_the_coefficient_table():
     assert model.tcode == 7
     assert model.table.shape == (5 * 6, 16) and model.table.flags.writeable and model.table.flags.c_contiguous
     assert model.table.ctypes.data % 64 == 0
-    np.testing.assert_array_equal(model.table, surface.table)
+    np.testing.assert_array_equal(model.table, surface.fast_evaluator.table)
     np.testing.assert_array_equal(model.fparams, surface.fparams)
 
 
