@@ -10,9 +10,10 @@ would never hit across processes):
   call (:func:`slot_friction`, ...) resolves to the function of the active effect that fills the slot,
   or to its no-op (:mod:`runout.pointmass.slots`). No branch on effects is left in the machine code.
 * ``tcode``: the index of a known terrain kernel in :data:`TERRAIN_KERNELS` (analytic formulas and the
-  bicubic DEM kernels of ``dem_terrains``: the reference on the node table and the coefficient kernel
-  that ``BicubicSampler`` offers); any other evaluator kernel (docs/CONTRACTS.md protocol) may
-  be passed itself and is specialised the same way (compiled once per process).
+  bicubic DEM kernels of ``dem_terrains``: the reference on the node table, code 0, and the cell
+  coefficient kernel of ``BicubicSampler.fast_evaluator``, code 7, which the model uses); any other
+  evaluator kernel (docs/CONTRACTS.md protocol) may be passed itself and is specialised the same way
+  (compiled once per process).
 
 :func:`resolve_slot` is the same resolution in Python: the model exposes the exact functions compiled
 into its step (:meth:`runout.pointmass.model.PointMassModel.slot_functions`).
