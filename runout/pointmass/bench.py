@@ -131,18 +131,21 @@ def _members(scene, n, seed, vary_c_key, c_range, jitter_m, mu_range):
     return members, starts, params, fparams
 
 
-def _time(fn, repeat_s: float = 1.0):
-    """Best wall time of ``fn`` over repeats filling ``repeat_s`` (and its result), CPU time too."""
+def _time(fn, repeat_s: float = 1.0, min_repeats: int = 1):
+    """Best wall time of ``fn`` over repeats filling ``repeat_s`` and at least ``min_repeats`` runs (and its
+    result), the CPU time of that run, and every run's wall time."""
     best, result, cpu = math.inf, None, math.inf
+    walls = []
     t_end = time.perf_counter() + repeat_s
     while True:
         c0, t0 = time.process_time(), time.perf_counter()
         result = fn()
         wall, c = time.perf_counter() - t0, time.process_time() - c0
+        walls.append(wall)
         if wall < best:
             best, cpu = wall, c
-        if time.perf_counter() > t_end:
-            return best, cpu, result
+        if time.perf_counter() > t_end and len(walls) >= min_repeats:
+            return best, cpu, result, walls
 
 
 def _case(name, scene, n_members, quick, out, ref_kwargs, c_range, jitter_m, mu_range, extra_sizes=()):
@@ -158,7 +161,7 @@ def _case(name, scene, n_members, quick, out, ref_kwargs, c_range, jitter_m, mu_
     t0 = time.perf_counter()
     model.run(starts[:2], params[:2], fparams[:2], parallel=True)
     compile_parallel = time.perf_counter() - t0
-    wall1, cpu1, one = _time(lambda: model.run(starts[:1], params[:1], fparams[:1], parallel=False))
+    wall1, cpu1, one, _ = _time(lambda: model.run(starts[:1], params[:1], fparams[:1], parallel=False))
     steps1 = one.member_steps
     o = one.out[0]
     print(f"compile (first call): serial kernel {compile_serial:.1f} s, parallel kernel {compile_parallel:.1f} s")
@@ -168,12 +171,14 @@ def _case(name, scene, n_members, quick, out, ref_kwargs, c_range, jitter_m, mu_
                "one_path_steps": steps1, "one_path_wall_s": wall1, "one_path_rate": steps1 / wall1,
                "one_path_runout_m": float(o[L.O_SH])}
     for n in (n_members, *extra_sizes):
-        wall, cpu, res = _time(lambda: model.run(starts[:n], params[:n], fparams[:n], parallel=True),
-                               repeat_s=0.0 if quick else 1.0)
+        wall, cpu, res, walls = _time(lambda: model.run(starts[:n], params[:n], fparams[:n], parallel=True),
+                                      repeat_s=0.0 if quick else 1.0, min_repeats=1 if quick else 3)
         rate = res.member_steps / wall
         per_core = res.member_steps / max(cpu, 1e-12)
         print(f"ensemble of {n}: {res.member_steps} member-steps in {wall:.3f} s (cpu {cpu:.3f} s) -> "
               f"{rate:.3e} member-steps/s  [target >= {TARGET_RATE:.0e}: {'met' if rate >= TARGET_RATE else 'NOT met'}]")
+        print(f"   best of {len(walls)} runs; median {res.member_steps / float(np.median(walls)):.3e}, "
+              f"slowest {res.member_steps / max(walls):.3e} member-steps/s")
         print(f"   per core (CPU time): {per_core:.3e} member-steps/s, {1e9 / per_core:.0f} ns per step; "
               f"{cpu / wall:.2f} cores busy on average")
         runout = res.out[:, L.O_SH]
@@ -182,6 +187,7 @@ def _case(name, scene, n_members, quick, out, ref_kwargs, c_range, jitter_m, mu_
         figures[f"ensemble_{n}_wall_s"] = wall
         figures[f"ensemble_{n}_cpu_s"] = cpu
         figures[f"ensemble_{n}_rate"] = rate
+        figures[f"ensemble_{n}_rate_median"] = res.member_steps / float(np.median(walls))
         figures[f"ensemble_{n}_rate_per_core"] = per_core
         figures[f"ensemble_{n}_member_steps"] = res.member_steps
     # the reference on the first member

@@ -26,6 +26,12 @@ MAX_RECORDS = 20_000_000
 #: below this many members the serial kernel runs them (thread start-up outweighs the work, and the
 #: serial kernel is the one a single run has compiled already); results are identical either way
 PARALLEL_MIN_MEMBERS = 64
+#: members per kernel call of a large ensemble: their visit buffers (``VISIT_BUFFER_BYTES``, reused from
+#: block to block) stay small, instead of one buffer for all members (200 MB for 10 000 members, whose
+#: first touch cost up to 0.5 s of system time)
+MEMBER_BLOCK = 2048
+#: size of the per-block visit buffers (node index + speed per slot: 16 bytes)
+VISIT_BUFFER_BYTES = 4e7
 
 
 #: argument positions of the kernel drivers that numba specialises as literals (tcode, ecode, nfp)
@@ -118,6 +124,15 @@ class Numerics:
         num[L.N_STOP_RTOL] = self.stop_rtol
         num[L.N_LIFT_END] = 1.0 if self.lift_off == "end" else 0.0
         return num
+
+
+def _gather_visits(vis_node: np.ndarray, vis_v: np.ndarray, cap: int, counts: np.ndarray):
+    """The first ``counts[i]`` entries of every slot ``i`` (``cap`` entries each) of the visit buffers,
+    concatenated in slot order."""
+    total = int(counts.sum())
+    first = np.cumsum(counts) - counts
+    idx = np.arange(total, dtype=np.int64) + np.repeat(np.arange(counts.size, dtype=np.int64) * cap - first, counts)
+    return vis_node[idx], vis_v[idx]
 
 
 @dataclass
@@ -274,14 +289,23 @@ class PointMassModel:
         counters = np.zeros((n if self.counting else 1, L.N_COUNTERS), dtype=np.int64)
         driver = run_parallel if (parallel if parallel is not None else n >= PARALLEL_MIN_MEMBERS) else run_serial
         rec_cap = self._record_capacity() if record else 1
-        vis_cap = min(self._visit_capacity(), max(64, int(2e8 // (16 * n))))
+        block = min(n, MEMBER_BLOCK)
+        vis_cap = min(self._visit_capacity(), max(64, int(VISIT_BUFFER_BYTES // (16 * block))))
         out = np.zeros((n, L.N_OUT))
         rec = np.zeros((rec_cap, L.N_REC))
-        vis_node = np.zeros(n * vis_cap, dtype=np.int64)
-        vis_v = np.zeros(n * vis_cap)
-        members = np.arange(n, dtype=np.int64)
+        vis_node = np.empty(block * vis_cap, dtype=np.int64)
+        vis_v = np.empty(block * vis_cap)
         args = (fp2, self.table, prm2, starts, num, self.geo, counters, self.ecode, int(fp2.shape[1]))
-        call_kernel(driver, (members, self.tcode, *args, rec, vis_node, vis_v, vis_cap, out))
+        node_parts, speed_parts, over = [], [], []
+        for a in range(0, n, block):
+            members = np.arange(a, min(a + block, n), dtype=np.int64)
+            call_kernel(driver, (members, self.tcode, *args, rec, vis_node, vis_v, vis_cap, out))
+            counts = out[members, L.O_VISITS].astype(np.int64)
+            fits = counts <= vis_cap
+            over.extend(members[~fits].tolist())
+            nodes, speeds = _gather_visits(vis_node, vis_v, vis_cap, np.where(fits, counts, 0))
+            node_parts.append(nodes)
+            speed_parts.append(speeds)
         if record and out[0, L.O_RECORDS] > rec_cap:
             need = int(out[0, L.O_RECORDS])
             if need > MAX_RECORDS:
@@ -295,12 +319,13 @@ class PointMassModel:
         np.cumsum(counts, out=offsets[1:])
         nodes = np.empty(int(offsets[-1]), dtype=np.int64)
         speeds = np.empty(int(offsets[-1]))
-        over = np.flatnonzero(counts > vis_cap)
-        keep = np.flatnonzero(counts <= vis_cap)
-        for m in keep:
-            a = m * vis_cap
-            nodes[offsets[m]:offsets[m + 1]] = vis_node[a:a + counts[m]]
-            speeds[offsets[m]:offsets[m + 1]] = vis_v[a:a + counts[m]]
+        over = np.array(over, dtype=np.int64)
+        fit = np.ones(n, dtype=bool)
+        fit[over] = False
+        # the members that fitted, in member order (blocks are consecutive): their visits as gathered
+        at = np.repeat(fit, counts)
+        nodes[at] = np.concatenate(node_parts)
+        speeds[at] = np.concatenate(speed_parts)
         if over.size:
             if self.counting:
                 counters[over] = 0
@@ -309,7 +334,7 @@ class PointMassModel:
             vv2 = np.zeros(over.size * cap2)
             out2 = out.copy()
             rec2 = np.zeros((1, L.N_REC)) if not record else np.zeros((max(int(out[0, L.O_RECORDS]), 1), L.N_REC))
-            call_kernel(driver, (over.astype(np.int64), self.tcode, *args, rec2, vn2, vv2, cap2, out2))
+            call_kernel(driver, (over, self.tcode, *args, rec2, vn2, vv2, cap2, out2))
             for k, m in enumerate(over):
                 a = k * cap2
                 nodes[offsets[m]:offsets[m + 1]] = vn2[a:a + counts[m]]

@@ -89,6 +89,21 @@ def test_results_do_not_depend_on_threads_chunks_or_dask(members):
     assert set(single.reasons()) == {"stopped"}
 
 
+def test_member_blocks_and_visit_buffer_overflow_give_the_same_results(members, monkeypatch):
+    """Large ensembles run in blocks of members with small reused visit buffers; members whose distinct
+    visits overflow a buffer slot are rerun with an exact one. Neither changes a single bit."""
+    from runout.pointmass import model as pm_model
+
+    single = run_members(members, parallel=True)
+    assert single.visit_offsets[-1] > 0
+    monkeypatch.setattr(pm_model, "MEMBER_BLOCK", 3)                    # blocks of 3, 3, 2 members
+    _same(single, run_members(members, parallel=True))
+    monkeypatch.setattr(pm_model, "VISIT_BUFFER_BYTES", 16.0)            # 64 slots: every long path overflows
+    counts = np.diff(single.visit_offsets)
+    assert counts.max() > 64
+    _same(single, run_members(members, parallel=True))
+
+
 def test_hazard_maps_are_percentiles_over_all_members():
     rng = np.random.default_rng(11)
     n_members, n_nodes = 7, 5
