@@ -149,16 +149,25 @@ def _cell(u, n):
     return i, u - i
 
 
-@numba.njit(cache=True)
-def bicubic_kernel(fparams, table, x, y):
-    """Scalar bicubic kernel (protocol of :mod:`dem_terrains.surface`); see the module docstring."""
+@numba.njit(cache=True, inline="always")
+def _grid_coordinates(fparams, x, y):
+    """Inverse spacing, node coordinates ``u, v`` of (x, y), grid shape, and whether the point lies on the
+    grid (within the edge tolerance ``fparams[6]`` in node units)."""
     inv_dx = fparams[5]
     tol = fparams[6]
     ncols = int(fparams[3])
     nrows = int(fparams[4])
     u = (x - fparams[0]) * inv_dx
     v = (y - fparams[1]) * inv_dx
-    if not (-tol <= u <= ncols - 1 + tol and -tol <= v <= nrows - 1 + tol):
+    inside = -tol <= u <= ncols - 1 + tol and -tol <= v <= nrows - 1 + tol
+    return inv_dx, u, v, ncols, nrows, inside
+
+
+@numba.njit(cache=True)
+def bicubic_kernel(fparams, table, x, y):
+    """Scalar bicubic kernel (protocol of :mod:`dem_terrains.surface`); see the module docstring."""
+    inv_dx, u, v, ncols, nrows, inside = _grid_coordinates(fparams, x, y)
+    if not inside:
         return NAN, NAN, NAN, NAN, NAN, NAN, 1
     i, t = _cell(u, ncols)
     j, s = _cell(v, nrows)
@@ -285,13 +294,8 @@ def _cell_in(u, n):
 @numba.njit(cache=True, inline="always")
 def _coeff_eval(fparams, table, x, y):
     """Body of :func:`bicubic_coeff_kernel` (inlined into the point-mass step)."""
-    inv_dx = fparams[5]
-    tol = fparams[6]
-    ncols = int(fparams[3])
-    nrows = int(fparams[4])
-    u = (x - fparams[0]) * inv_dx
-    v = (y - fparams[1]) * inv_dx
-    if not (-tol <= u <= ncols - 1 + tol and -tol <= v <= nrows - 1 + tol):
+    inv_dx, u, v, ncols, nrows, inside = _grid_coordinates(fparams, x, y)
+    if not inside:
         return NAN, NAN, NAN, NAN, NAN, NAN, 1
     i, t = _cell_in(u, ncols)
     j, s = _cell_in(v, nrows)
