@@ -128,15 +128,23 @@ def _line(label: str, value: str, target: str = "", ok: bool | None = None) -> N
     print(f"  {label:<46} {value:>18}   {target}{mark}")
 
 
-def run_benchmark(args) -> dict:
+def bench_header(name: str, args) -> tuple[bool, dict]:
+    """Print the header of a particle benchmark (threads, load average) and start its figures.
+
+    Returns ``(quick, figures)``; sets ``OMP_WAIT_POLICY=PASSIVE`` unless the caller chose a policy.
+    """
     quick = bool(getattr(args, "quick", False))
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     import numba
 
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    print(f"MPS benchmark ({'quick' if quick else 'full'}), {numba.config.NUMBA_NUM_THREADS} threads, "
+    print(f"{name} benchmark ({'quick' if quick else 'full'}), {numba.config.NUMBA_NUM_THREADS} threads, "
           f"load average at start {load:.2f} (other work on the machine inflates the times)")
-    figures: dict = {"quick": quick, "load_average_at_start": load}
+    return quick, {"quick": quick, "load_average_at_start": load}
+
+
+def run_benchmark(args) -> dict:
+    quick, figures = bench_header("MPS", args)
     steps = 5 if quick else 40
     sizes = [(2, 20 if quick else 70), (2, 40 if quick else 140), (3, 8 if quick else 20)]
     runs = [dam_break_speed(dim, ratio, steps) for dim, ratio in sizes]

@@ -109,16 +109,24 @@ def dam_break(dim: int, l0: float, re_max: float, *, column_width_m: float, colu
                       "tank_length_m": tank_length_m})
 
 
-def channel(dim: int, l0: float, re_max: float, search_radius: float, *, gap_m: float, length_m: float,
-            width_m: float | None = None, top_velocity=None) -> ParticleArrays:
-    """Fluid between plates at 0 and ``gap_m``, periodic along the other axes."""
+def _periodic_slab(dim: int, l0: float, search_radius: float, length_m: float, width_m: float | None,
+                   height_m: float):
+    """Periodic lengths (length, and width in 3-D) checked against the search radius, and the box
+    ``lo, hi`` of a slab ``height_m`` thick across the last axis."""
     if dim == 3 and width_m is None:
         raise ValueError("width_m is needed in 3-D")
     _check_periodic(length_m, l0, search_radius, "length_m")
     if dim == 3:
         _check_periodic(width_m, l0, search_radius, "width_m")
     lengths = [length_m] + ([width_m] if dim == 3 else [])
-    lo, hi = _box(dim, lengths, gap_m)
+    lo, hi = _box(dim, lengths, height_m)
+    return lengths, lo, hi
+
+
+def channel(dim: int, l0: float, re_max: float, search_radius: float, *, gap_m: float, length_m: float,
+            width_m: float | None = None, top_velocity=None) -> ParticleArrays:
+    """Fluid between plates at 0 and ``gap_m``, periodic along the other axes."""
+    lengths, lo, hi = _periodic_slab(dim, l0, search_radius, length_m, width_m, gap_m)
     walled = [(False, False)] * (dim - 1) + [(True, True)]
     velocity = {(dim - 1, 1): top_velocity} if top_velocity is not None else None
     walls = box_walls(lo, hi, l0, wall_layers(re_max), walled, face_velocity=velocity)
@@ -150,13 +158,7 @@ def poiseuille(dim: int, l0: float, re_max: float, search_radius: float, *, gap_
 def film(dim: int, l0: float, re_max: float, search_radius: float, *, thickness_m: float, length_m: float,
          slope_deg: float, width_m: float | None = None) -> CaseSetup:
     """Film of thickness h on an infinite incline (periodic along the slope), bed = slip face."""
-    if dim == 3 and width_m is None:
-        raise ValueError("width_m is needed in 3-D")
-    _check_periodic(length_m, l0, search_radius, "length_m")
-    if dim == 3:
-        _check_periodic(width_m, l0, search_radius, "width_m")
-    lengths = [length_m] + ([width_m] if dim == 3 else [])
-    lo, hi = _box(dim, lengths, thickness_m)
+    lengths, lo, hi = _periodic_slab(dim, l0, search_radius, length_m, width_m, thickness_m)
     walled = [(False, False)] * (dim - 1) + [(True, False)]
     walls = box_walls(lo, hi, l0, wall_layers(re_max), walled, slip_faces=[(dim - 1, 0)])
     parts = ParticleArrays.concatenate([fluid_block(lo, hi, l0), walls])

@@ -155,6 +155,21 @@ def _open_runs(c, ncell, dim):
     return k0, k1, k2, lo0, hi0, lo1, hi1, lo2, hi2
 
 
+@njit(cache=True, inline="always")
+def _candidate(s, i, px, py, pz, radius2, order, bx, by, bz, half, dim):
+    """Particle index of candidate slot ``s`` (cell order) and whether it is a neighbour of i
+    (within the radius; j > i only for a half list), without a branch on the distance."""
+    dx = bx[s] - px
+    dy = by[s] - py
+    r2 = dx * dx + dy * dy
+    if dim > 2:
+        dz = bz[s] - pz
+        r2 += dz * dz
+    j = order[s]
+    keep = j > i if half else j != i
+    return j, (r2 < radius2) & keep
+
+
 @njit(cache=True, error_model="numpy")
 def _count_open(i, px, py, pz, radius2, cell, start, order, ncell, bx, by, bz, half, dim):
     """Neighbours of i without periodic axes (only j > i when ``half``): the cells of one row along x
@@ -166,15 +181,8 @@ def _count_open(i, px, py, pz, radius2, cell, start, order, ncell, bx, by, bz, h
         for o1 in range(lo1, hi1 + 1):
             base = k0 + ncell[0] * ((k1 + o1) + ncell[1] * (k2 + o2))
             for s in range(start[base + lo0], start[base + hi0 + 1]):
-                dx = bx[s] - px
-                dy = by[s] - py
-                r2 = dx * dx + dy * dy
-                if dim > 2:
-                    dz = bz[s] - pz
-                    r2 += dz * dz
-                j = order[s]
-                keep = j > i if half else j != i
-                count += (r2 < radius2) & keep
+                _, hit = _candidate(s, i, px, py, pz, radius2, order, bx, by, bz, half, dim)
+                count += hit
     return count
 
 
@@ -190,16 +198,9 @@ def _fill_open(i, px, py, pz, radius2, cell, start, order, ncell, bx, by, bz, ha
             for s in range(start[base + lo0], start[base + hi0 + 1]):
                 if count == total:
                     return count
-                dx = bx[s] - px
-                dy = by[s] - py
-                r2 = dx * dx + dy * dy
-                if dim > 2:
-                    dz = bz[s] - pz
-                    r2 += dz * dz
-                j = order[s]
-                keep = j > i if half else j != i
+                j, hit = _candidate(s, i, px, py, pz, radius2, order, bx, by, bz, half, dim)
                 out[offset + count] = j
-                count += (r2 < radius2) & keep
+                count += hit
     return count
 
 

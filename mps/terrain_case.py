@@ -40,7 +40,7 @@ import numpy as np
 
 from mps.cases import CaseSetup
 from mps.geometry import wall_layers
-from mps.particles import DUMMY, FLUID, WALL, ParticleArrays, make_fluid, make_wall
+from mps.particles import DUMMY, WALL, ParticleArrays, make_fluid, make_wall
 
 #: columns per tile edge
 TILE = 8

@@ -8,7 +8,6 @@ and the cost of one full 3-D run (``glide_box_3d``, l0 = 2 mm, 600 s). ``--quick
 
 from __future__ import annotations
 
-import os
 import time
 
 from mps.glide.study import PAPER_MU_P, GlideSetup, fit_viscosity, run_glide
@@ -48,14 +47,9 @@ def three_d_run(quick: bool) -> dict:
 
 
 def run_benchmark(args) -> dict:
-    quick = bool(getattr(args, "quick", False))
-    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
-    import numba
+    from mps.bench import bench_header
 
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    print(f"glide benchmark ({'quick' if quick else 'full'}), {numba.config.NUMBA_NUM_THREADS} threads, "
-          f"load average at start {load:.2f} (other work on the machine inflates the times)")
-    figures: dict = {"quick": quick, "load_average_at_start": load}
+    quick, figures = bench_header("glide", args)
     two = two_d_runs(quick)
     figures["two_d"] = two
     print(f"2-D slice, l0 = {1e3 * two['l0_m']:g} mm, {two['t_end_s']:g} s of creep, {two['particles']} particles")

@@ -15,7 +15,6 @@ import time
 from pathlib import Path
 
 import numba
-import numpy as np
 
 TARGET_PARTICLE_STEPS_PER_S = 5e6
 

@@ -81,6 +81,32 @@ def damping_ratio(restitution: float) -> float:
     return -log_e / math.sqrt(math.pi ** 2 + log_e ** 2)
 
 
+def clipped_restitution(restitution: float) -> float:
+    r"""Rebound/impact speed ratio of the linear spring–dashpot whose force is clipped at zero.
+
+    With the damping ratio :math:`\zeta` of the unclipped law (:func:`damping_ratio`) and unit frequency,
+    the overlap is :math:`x(t) = e^{-\zeta t}\sin(\omega_d t)/\omega_d`, :math:`\omega_d = \sqrt{1-\zeta^2}`;
+    the contact ends at the first zero of the force :math:`x + 2\zeta\dot x`, before the overlap returns
+    to zero, and the ratio is :math:`-\dot x` there (greater than ``restitution``).
+
+    >>> round(clipped_restitution(0.5), 4)
+    0.5503
+    """
+    from scipy.optimize import brentq
+
+    z = damping_ratio(restitution)
+    wd = math.sqrt(1.0 - z * z)
+
+    def x(t):
+        return math.exp(-z * t) * math.sin(wd * t) / wd
+
+    def xdot(t):
+        return math.exp(-z * t) * (math.cos(wd * t) - z / wd * math.sin(wd * t))
+
+    t_end = brentq(lambda t: x(t) + 2.0 * z * xdot(t), 1e-9, math.pi / wd)
+    return -xdot(t_end)
+
+
 def stiffness_per_mass(contact_time_s: float, restitution: float) -> float:
     r""":math:`K = (\pi^2 + \ln^2 e) / t_c^2` so that :math:`k_n = m^* K` gives the damped half period t_c."""
     log_e = math.log(restitution)

@@ -29,6 +29,7 @@ import time
 
 import numpy as np
 
+from mps.granular.materials import clipped_restitution
 from runout.accuracy.ladder import Ladder, Rung
 
 G = 9.81
@@ -52,29 +53,6 @@ def _fixed_step(fraction: float, t_end: float) -> dict:
     # the step is f times the contact time alone: the speed limit is lifted (0.2 radii at 0.01 m/s)
     return {"t_end_s": t_end, "time_step_fraction": fraction, "speed_step_fraction": 0.2,
             "max_speed_m_per_s": 0.01}
-
-
-def clipped_restitution(e_target: float) -> float:
-    """Rebound/impact speed ratio of the linear spring-dashpot clipped at zero force (closed form).
-
-    Overlap :math:`x(t) = (v_0/\\omega_d) e^{-\\zeta\\omega_0 t}\\sin\\omega_d t`; the contact ends at the
-    first zero of :math:`\\omega_0 x + 2\\zeta \\dot x` (the force), before the overlap returns to zero.
-    """
-    from scipy.optimize import brentq
-
-    from mps.granular import materials as M
-
-    z = M.damping_ratio(e_target)
-    wd = math.sqrt(1.0 - z * z)
-
-    def x(t):
-        return math.exp(-z * t) * math.sin(wd * t) / wd
-
-    def xdot(t):
-        return math.exp(-z * t) * (math.cos(wd * t) - z / wd * math.sin(wd * t))
-
-    t_end = brentq(lambda t: x(t) + 2 * z * xdot(t), 1e-9, math.pi / wd)
-    return -xdot(t_end)
 
 
 def restitution_rebound(fraction: float, e_target: float = 0.5) -> tuple[float, float, int]:

@@ -147,7 +147,6 @@ def calibrate_mu_drag(setup, drag_key: str, target_deg: float, target_speed: flo
                       history: list | None = None, outer_scan: int = 8, max_outer: int = 24) -> dict:
     """mu and the drag coefficient matching the runout angle and the max speed (nested root finding)."""
     history = [] if history is None else history
-    state = {"mu_range": tuple(mu_range)}
 
     def inner(d: float) -> dict:
         res = calibrate_mu(setup, target_deg, mu_range, scan_points=scan_points, tolerance_deg=tolerance_deg,

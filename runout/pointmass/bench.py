@@ -150,7 +150,6 @@ def _time(fn, repeat_s: float = 1.0, min_repeats: int = 1):
 
 def _case(name, scene, n_members, quick, out, ref_kwargs, c_range, jitter_m, mu_range, extra_sizes=()):
     print(f"\n== {name} ==")
-    from runout.pointmass.simulation import model_from_scene
 
     members, starts, params, fparams = _members(scene, max(n_members, *extra_sizes, 1), 11, None,
                                                 c_range, jitter_m, mu_range)

@@ -33,7 +33,7 @@ from dem_terrains.analytic.inclined_plane import inclined_plane_kernel
 from dem_terrains.analytic.parabola import parabola_kernel
 from dem_terrains.analytic.parabolic_valley import parabolic_valley_kernel
 from dem_terrains.sampler import INLINE_BODIES, bicubic_coeff_kernel, bicubic_kernel
-from runout.pointmass.slots import NOOPS, SLOT_NAMES
+from runout.pointmass.slots import NOOPS
 
 #: Terrain kernels with a stable code (their index); keep the order, append new ones at the end.
 TERRAIN_KERNELS = (bicubic_kernel, flat_kernel, inclined_plane_kernel, parabolic_valley_kernel,

@@ -32,7 +32,6 @@ from __future__ import annotations
 import itertools
 import math
 import time
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path

@@ -1,6 +1,5 @@
 """``runout compare``: the point mass and the MPS flow from the same release on the same grid."""
 
-import json
 import math
 
 import numpy as np

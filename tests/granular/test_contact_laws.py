@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
 
 from mps.granular import materials as M
 from mps.granular.simulation import Simulation
@@ -15,27 +14,8 @@ from mps.granular.simulation import Simulation
 from granular_helpers import friction_effects, granular_scene
 
 
-def clipped_restitution_closed_form(e_target: float) -> float:
-    """Rebound/impact speed of the linear spring-dashpot whose force is clipped at zero.
-
-    Overlap x(t) = (v0/wd) exp(-z w0 t) sin(wd t); the contact ends when k x + c x' = 0, the first
-    zero of w0 x + 2 z x' after t = 0 (before the overlap returns to zero).
-    """
-    z = M.damping_ratio(e_target)
-    w0, wd = 1.0, math.sqrt(1.0 - z * z)
-
-    def x(t):
-        return math.exp(-z * w0 * t) * math.sin(wd * t) / wd
-
-    def xdot(t):
-        return math.exp(-z * w0 * t) * (math.cos(wd * t) - z * w0 / wd * math.sin(wd * t))
-
-    t_end = brentq(lambda t: w0 * w0 * x(t) + 2 * z * w0 * xdot(t), 1e-9, math.pi / wd)
-    return -xdot(t_end)
-
-
 def clipped_restitution_ode(e_target: float) -> float:
-    """The same by integrating the ODE finely (independent of the closed form)."""
+    """The clipped law by integrating the ODE finely (independent of the closed form)."""
     z = M.damping_ratio(e_target)
 
     def rhs(t, y):
@@ -52,7 +32,7 @@ def clipped_restitution_ode(e_target: float) -> float:
 @pytest.mark.parametrize("target, published", [(0.2, 0.325), (0.5, 0.550), (0.8, 0.808), (0.95, 0.9505)])
 def test_clipped_restitution_reference(target, published):
     """The clipped law rebounds faster than its target (physics.md: 0.2 -> 0.325)."""
-    closed = clipped_restitution_closed_form(target)
+    closed = M.clipped_restitution(target)
     assert closed == pytest.approx(clipped_restitution_ode(target), abs=1e-7)
     assert closed == pytest.approx(published, abs=6e-4)  # the table is rounded to 3-4 digits
 
@@ -67,7 +47,7 @@ def test_wall_restitution_matches_clipped_ode(target):
     sim = Simulation(scene)
     sim.advance(sim.main_steps)
     measured = sim.solver.p.v[0, 2] / 0.1
-    assert measured == pytest.approx(clipped_restitution_closed_form(target), rel=3e-3)
+    assert measured == pytest.approx(M.clipped_restitution(target), rel=3e-3)
 
 
 def test_pair_restitution_uses_effective_mass():
@@ -78,7 +58,7 @@ def test_pair_restitution_uses_effective_mass():
     sim = Simulation(scene)
     sim.advance(sim.main_steps)
     p = sim.solver.p
-    assert (p.v[1, 0] - p.v[0, 0]) / 0.2 == pytest.approx(clipped_restitution_closed_form(0.5), rel=3e-3)
+    assert (p.v[1, 0] - p.v[0, 0]) / 0.2 == pytest.approx(M.clipped_restitution(0.5), rel=3e-3)
     # momentum is conserved exactly (action and reaction are the same numbers)
     assert p.mass[0] * p.v[0, 0] + p.mass[1] * p.v[1, 0] == 0.0
 

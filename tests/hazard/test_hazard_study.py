@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import rasterio
 
-from hz_scenes import DX, X0_MAP, Y0_MAP, energy_line_speed, hazard_scene, write_parabola_dem
+from hz_scenes import DX, Y0_MAP, energy_line_speed, hazard_scene, write_parabola_dem
 from runout.run import run_scene
 from runout.scene.load import validate
 

@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from mps_scenes import scene_dict
-from mps import analytic
 from mps.scene import build_simulation, film_reference
 from runout.scene.load import load_scene, validate
 

@@ -16,7 +16,6 @@ import math
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq
 from scipy.spatial import cKDTree
 
 from mps.granular import materials as M
@@ -162,22 +161,6 @@ def test_vanishing_beta_leaves_no_rolling_resistance_and_no_nan(rolling):
 
 
 # -- extreme stiffness ----------------------------------------------------------------------------------
-def clipped_restitution(e: float) -> float:
-    """Rebound ratio of the linear spring-dashpot whose force is clipped at zero (unit frequency):
-    overlap x = exp(-z t) sin(w t)/w, w = sqrt(1 - z^2); the contact ends where x + 2 z x' = 0."""
-    z = M.damping_ratio(e)
-    w = math.sqrt(1.0 - z * z)
-
-    def x(t):
-        return math.exp(-z * t) * math.sin(w * t) / w
-
-    def xdot(t):
-        return math.exp(-z * t) * (math.cos(w * t) - z / w * math.sin(w * t))
-
-    end = brentq(lambda t: x(t) + 2.0 * z * xdot(t), 1e-9, math.pi / w)
-    return -xdot(end)
-
-
 def test_very_stiff_contact_impact_resolves_with_the_automatic_step():
     """k = 1e11 N/m (contact time 9.4 ns for a 1 mm disk), impact at 1 m/s with gravity, friction and
     rolling resistance: dt = 0.05 pi / (sqrt(2) omega0) (the grain pair's normal mode, to 1e-12), the rebound
@@ -208,10 +191,10 @@ def test_very_stiff_contact_impact_resolves_with_the_automatic_step():
     balance = (e1["energy_total_J"] - e0["energy_total_J"]) / (0.5 * m)
     contact_time = math.pi / (omega0 * math.sqrt(1 - z * z))
     print(f"stiff impact k = 1e11 N/m: contact time {contact_time:.3g} s, dt {sim.dt:.3g} s ({sim.main_steps} steps), rebound {rebound:.5f} "
-          f"(clipped ODE {clipped_restitution(0.5):.5f}), overlap {deepest:.4g} m = {deepest / radius:.2e} R "
+          f"(clipped ODE {M.clipped_restitution(0.5):.5f}), overlap {deepest:.4g} m = {deepest / radius:.2e} R "
           f"(expected {expected_depth:.4g}), energy balance {balance:.2e} of the impact energy")
     assert finite_all
-    assert rebound == pytest.approx(clipped_restitution(0.5), rel=0.01)
+    assert rebound == pytest.approx(M.clipped_restitution(0.5), rel=0.01)
     assert deepest == pytest.approx(expected_depth, rel=0.02)
     assert abs(balance) < 0.03
 
