@@ -71,9 +71,9 @@ def damping_ratio(restitution: float) -> float:
     .. math:: \zeta_d = -\ln e / \sqrt{\pi^2 + \ln^2 e}
 
     >>> round(damping_ratio(0.5), 6)
-    0.215828
-    >>> damping_ratio(1.0)
-    0.0
+    0.215454
+    >>> damping_ratio(1.0) == 0.0
+    True
     """
     if not 0.0 < restitution <= 1.0:
         raise ValueError(f"restitution must be in (0, 1], got {restitution}")
