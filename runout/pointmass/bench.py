@@ -104,7 +104,7 @@ def _dem_scene(kot: Path):
 
     return validate({
         "model": "pointmass", "description": "avaKot with Coulomb friction and Voellmy drag",
-        "terrain": {"kind": "dem", "path": str(kot / "Inputs" / "avaKot.asc")},
+        "terrain": {"kind": "dem", "path": str(kot / "Inputs" / "avaKot.tif")},
         "release": {"kind": "polygons", "path": str(kot / "Inputs" / "REL" / "relKot.shp")},
         "effects": {"friction": {"mu": 0.45}, "curvature": {},
                     "turbulent_drag": {"xi_m_per_s2": 1500.0, "flow_height_m": 1.0}},
@@ -222,7 +222,7 @@ def run_benchmark(args) -> dict:
         figures["valley"] = _case("valley (paper's eq. 6 with a 300 m run-out), friction + curvature + B V + C V^2",
                                   _valley_scene(), n, quick, out, {}, (500.0, 3000.0), 10.0, (0.2, 0.35))
     if target in (None, "dem"):
-        kot = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "avaframe" / "avaKot"
+        kot = Path(__file__).resolve().parents[2] / "examples" / "avaframe" / "avaKot"
         if not kot.is_dir():
             print(f"\n== avaKot == skipped: {kot} is not available")
             figures["dem"] = "skipped"

@@ -12,14 +12,12 @@ from affine import Affine
 from rasterio.crs import CRS
 
 REPO = Path(__file__).resolve().parents[2]
-AVAFRAME = REPO.parent / "shared" / "data" / "avaframe"
+AVAFRAME = REPO / "examples" / "avaframe"
 
 
 @pytest.fixture
 def avaframe_dir() -> Path:
-    """The AvaFrame test data directory; skips the test when it is absent."""
-    if not AVAFRAME.is_dir():
-        pytest.skip(f"AvaFrame data not available at {AVAFRAME}")
+    """The AvaFrame test data shipped in examples/avaframe."""
     return AVAFRAME
 
 

@@ -22,7 +22,7 @@ def polygon_area_and_perimeter(path):
 
 def test_avakot_dem_and_release(avaframe_dir):
     inputs = avaframe_dir / "avaKot" / "Inputs"
-    terrain = read_dem(inputs / "avaKot.asc")
+    terrain = read_dem(inputs / "avaKot.tif")
     dx = 4.997688906601
     assert terrain.shape == (517, 439) and terrain.cell_size_m == pytest.approx(dx, rel=1e-12)
     assert tuple(float(v) for v in terrain.grid.xy_of_lower_left) == pytest.approx(
@@ -43,7 +43,7 @@ def test_avakot_dem_and_release(avaframe_dir):
 
 
 def test_avagar_xllcenter_origin(avaframe_dir):
-    terrain = read_dem(avaframe_dir / "avaGar" / "Inputs" / "avaGar.asc")
+    terrain = read_dem(avaframe_dir / "avaGar" / "Inputs" / "avaGar.tif")
     assert terrain.shape == (387, 520)
     assert tuple(float(v) for v in terrain.grid.xy_of_lower_left) == pytest.approx(
         (247323.244194263, 350705.852927772), abs=1e-6)
@@ -60,12 +60,12 @@ def test_avaalr_geotiff_with_nodata(avaframe_dir):
 
 
 def test_avaparabola_dem_matches_the_analytic_parabola(avaframe_dir):
-    terrain = read_dem(avaframe_dir / "avaParabola" / "Inputs" / "DEM_PF_Topo.asc")
+    terrain = read_dem(avaframe_dir / "avaParabola" / "Inputs" / "DEM_PF_Topo.tif")
     surface = Parabola(xmin_m=1000.0, ymin_m=-5000.0)
     x, y = terrain.node_xy()
     np.testing.assert_allclose(terrain.elevation, surface.elevation(x, y), rtol=0, atol=5.1e-5)  # 4 decimals
 
 
 def test_avakot_resampled_to_5m(avaframe_dir):
-    terrain = read_dem(avaframe_dir / "avaKot" / "Inputs" / "avaKot.asc", resample_to_m=5.0)
+    terrain = read_dem(avaframe_dir / "avaKot" / "Inputs" / "avaKot.tif", resample_to_m=5.0)
     assert terrain.shape == (516, 438) and terrain.cell_size_m == 5.0  # AvaFrame's remeshed grid size

@@ -14,8 +14,7 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[2]
-SHARED = REPO.parent / "shared"
-AVAFRAME = SHARED / "data" / "avaframe"
+AVAFRAME = REPO / "examples" / "avaframe"
 G = 9.81
 #: the synthetic DEM: AvaFrame's parabola (C^1 at the foot), scaled down
 DX = 5.0

@@ -10,7 +10,7 @@ from affine import Affine
 from runout.hazard.aimec import cell_centres, footprint_overlap, runout_along_thalweg
 from runout.hazard.thalweg import Thalweg
 
-SHARED = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "avaframe"
+AVAFRAME = Path(__file__).resolve().parents[2] / "examples" / "avaframe"
 
 
 def test_projection_of_points_onto_a_bent_line():
@@ -61,9 +61,7 @@ def test_reproduces_avaframe_aimec_on_reference_results(case, reference):
     Tolerance: 5 m in s and 0.07 deg in the runout angle (projection vs curvilinear resampling);
     the area above 1 kPa is a cell count and must match exactly.
     """
-    folder = SHARED / case
-    if not folder.is_dir():
-        pytest.skip("shared AvaFrame data not available")
+    folder = AVAFRAME / case
     import rasterio
     from scipy.interpolate import RegularGridInterpolator
 

@@ -1,4 +1,4 @@
-"""The AvaFrame cases as they are (../shared/data/avaframe): scene building and a calibrated avaKot run.
+"""The AvaFrame cases as they are (shipped in examples/avaframe): scene building and a calibrated avaKot run.
 
 Skipped cleanly when the shared data are absent.
 """
@@ -12,12 +12,11 @@ from hz_scenes import AVAFRAME, ZERO_VISCOUS
 from runout.cli.main import main
 from runout.hazard.avaframe import avaframe_scene
 
-pytestmark = pytest.mark.skipif(not (AVAFRAME / "avaKot").is_dir(), reason="shared AvaFrame data not available")
 
 
 def test_scenes_built_from_the_directories():
     kot = avaframe_scene(AVAFRAME / "avaKot")
-    assert kot["terrain"]["path"].endswith("avaKot.asc") and kot["release"]["path"].endswith("relKot.shp")
+    assert kot["terrain"]["path"].endswith("avaKot.tif") and kot["release"]["path"].endswith("relKot.shp")
     assert kot["reference"]["directory"].endswith("avaKotNullTest")   # the null test, not ResTest
     assert kot["hazard"]["thalweg"].endswith("path_aimec.shp") and kot["calibration"] == {"parameters": ["mu"]}
     assert kot["ensemble"]["vary"]["release.thickness_m"]["distribution"] == "normal"  # relKot has no ci95
@@ -49,7 +48,7 @@ def test_calibrated_avakot_ensemble_matches_the_reference_runout_angle(tmp_path,
     assert 0.15 < cal["values"]["effects.friction.mu"] < 0.35
     assert comp["ours"]["runout_angle_deg"] == pytest.approx(31.03, abs=0.75)
     assert comp["footprint_overlap"]["jaccard"] > 0.4
-    with rasterio.open(AVAFRAME / "avaKot" / "Inputs" / "avaKot.asc") as src:
+    with rasterio.open(AVAFRAME / "avaKot" / "Inputs" / "avaKot.tif") as src:
         transform, crs, shape = src.transform, src.crs, src.shape
     for name in ("reach_probability", "max_pressure", "max_speed_p50", "comparison", "reference_ppr"):
         with rasterio.open(tmp_path / f"{name}.tif") as src:
@@ -64,7 +63,7 @@ def test_calibrated_avakot_ensemble_matches_the_reference_runout_angle(tmp_path,
 
 @pytest.mark.parametrize("case", ["avaKot", "avaGar", "avaAlr"])
 def test_example_scenes_point_at_the_shared_data(case):
-    """examples/<case>.toml validate as they are (relative paths to ../../shared/data/avaframe)."""
+    """examples/<case>.toml validate as they are (relative paths to examples/avaframe)."""
     from hz_scenes import REPO
     from runout.scene.load import load_scene
 

@@ -79,7 +79,6 @@ def test_scene_without_ensemble_runs_and_writes_its_products(tmp_path, dem, caps
     assert not (tmp_path / "o" / "hazard_map.png").exists()   # figures = false in the scene
 
 
-@pytest.mark.skipif(not (AVAFRAME / "avaAlr").is_dir(), reason="shared AvaFrame data not available")
 def test_write_scene_round_trip(tmp_path, capsys):
     target = tmp_path / "alr.toml"
     assert main(["hazard", "--avaframe", str(AVAFRAME / "avaAlr"), "--write-scene", str(target)]) == 0

@@ -6,14 +6,13 @@ from pathlib import Path
 
 import pytest
 
-from pm_scenes import SHARED
+from pm_scenes import AVAFRAME
 
 
 @pytest.fixture
-def shared_dir() -> Path:
-    if not SHARED.is_dir():
-        pytest.skip(f"shared data not available at {SHARED}")
-    return SHARED
+def avaframe_dir() -> Path:
+    """The AvaFrame test data shipped in examples/avaframe."""
+    return AVAFRAME
 
 
 @pytest.fixture(scope="session")

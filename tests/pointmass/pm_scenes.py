@@ -18,7 +18,7 @@ from runout.scene.load import validate
 
 G = 9.81
 REPO = Path(__file__).resolve().parents[2]
-SHARED = REPO.parent / "shared"
+AVAFRAME = REPO / "examples" / "avaframe"
 
 #: the effect set of the closed-form tests (one kernel)
 CLOSED_FORM_EFFECTS = ("friction", "viscous_drag", "turbulent_drag", "entrainment")

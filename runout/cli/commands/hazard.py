@@ -20,7 +20,7 @@ def configure(parser) -> None:
     parser.add_argument("scene", nargs="?", default=None,
                         help=f"hazard scene file or embedded scene (default: {DEFAULT_SCENE}; not with --avaframe)")
     parser.add_argument("--avaframe", default=None, metavar="DIR",
-                        help="build the scene from an AvaFrame avalanche directory (e.g. ../shared/data/avaframe/avaKot)")
+                        help="build the scene from an AvaFrame avalanche directory (e.g. examples/avaframe/avaKot)")
     parser.add_argument("--release", default=None, metavar="NAME", help="with --avaframe: release file of Inputs/REL")
     parser.add_argument("--reference", default=None, metavar="NAME",
                         help="with --avaframe: reference result folder of reference/")
