@@ -23,6 +23,7 @@ if TYPE_CHECKING:  # pragma: no cover
 MODEL_MODULES: dict[str, str] = {
     "terrain": "runout.terrain_model",
     "pointmass": "runout.pointmass.scene",
+    "flow": "runout.flow.scene",
     "mps": "mps.scene",
     "granular": "mps.granular.scene",
     "hazard": "runout.hazard.scene",

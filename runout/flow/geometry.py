@@ -1,0 +1,104 @@
+r"""Cell geometry of the flow model: slope, metric and curvature of the terrain at the raster cells.
+
+Cells are the nodes of the terrain's ``RasterModelGrid`` (area dx²). At each cell, from the terrain's
+surface evaluator (the exact formula of an analytic surface, the bicubic sampler of a DEM; central
+differences next to nodata):
+
+.. math::
+
+    c^2 = \cos^2\theta = \frac{1}{1 + z_x^2 + z_y^2}, \qquad
+    g M = g\,(I - c^2 \nabla z\,\nabla z^{\mathsf T}),
+
+the effective gravities ``g M_xx``, ``g M_yy``, ``g M_xy`` of the face problems and the cross terms, and
+the Hessian of z (centrifugal terms). Walls: nodata and closed nodes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from runout.flow import kernels as K
+
+
+def cell_geometry(terrain, g: float = 9.81) -> tuple[np.ndarray, np.ndarray]:
+    """``(geo, wall)``: geometry layers of shape (NGEO, nrows, ncols) and the wall mask (uint8).
+
+    Rows run south to north (Landlab node order), columns west to east.
+    """
+    grid = terrain.grid
+    shape = terrain.shape
+    wall = terrain.nodata_mask.copy()
+    wall |= np.asarray(grid.status_at_node == grid.BC_NODE_IS_CLOSED)
+    z = np.asarray(grid.at_node["topographic__elevation"], dtype=float).copy()
+    x, y = terrain.node_xy()
+    sample = terrain.surface.evaluate(x, y)
+    zx = np.asarray(sample.zx, float).copy()
+    zy = np.asarray(sample.zy, float).copy()
+    hxx = np.asarray(sample.zxx, float).copy()
+    hxy = np.asarray(sample.zxy, float).copy()
+    hyy = np.asarray(sample.zyy, float).copy()
+    bad = (np.asarray(sample.status) != 0) & ~wall
+    if bad.any():
+        fx, fy = _differences(z.reshape(shape), wall.reshape(shape), terrain.cell_size_m)
+        zx[bad], zy[bad] = fx.reshape(-1)[bad], fy.reshape(-1)[bad]
+        hxx[bad] = hxy[bad] = hyy[bad] = 0.0
+    for a in (zx, zy, hxx, hxy, hyy):
+        a[wall | ~np.isfinite(a)] = 0.0
+    z[wall] = np.nanmax(z) if np.isfinite(z).any() else 0.0
+    c2 = 1.0 / (1.0 + zx * zx + zy * zy)
+    geo = np.empty((K.NGEO,) + shape)
+    layers = {K.G_Z: z, K.G_C2: c2, K.G_COS: np.sqrt(c2), K.G_ZX: zx, K.G_ZY: zy, K.G_HXX: hxx,
+              K.G_HXY: hxy, K.G_HYY: hyy, K.G_GXX: g * (1.0 - c2 * zx * zx),
+              K.G_GYY: g * (1.0 - c2 * zy * zy), K.G_GXY: -g * c2 * zx * zy}
+    for k, v in layers.items():
+        geo[k] = v.reshape(shape)
+    _face_layers(geo, wall.reshape(shape), terrain.cell_size_m, g)
+    return geo, wall.reshape(shape).astype(np.uint8)
+
+
+def _face_layers(geo: np.ndarray, wall: np.ndarray, dx: float, g: float) -> None:
+    """Face metrics: the normal slope from the bed jump across the face, the tangential one averaged.
+
+    East faces: s = (z[r, c+1] - z[r, c]) / dx; north faces: s = (z[r+1, c] - z[r, c]) / dx. Faces at the
+    grid edge or next to a wall take the cell's own values.
+    """
+    z = geo[K.G_Z]
+    for axis, (lc2, lg, ls, normal, tangent) in enumerate(((K.G_C2FX, K.G_GFX, K.G_SFX, K.G_ZX, K.G_ZY),
+                                                          (K.G_C2FY, K.G_GFY, K.G_SFY, K.G_ZY, K.G_ZX))):
+        sn = geo[normal].copy()
+        st = geo[tangent].copy()
+        if axis == 0:
+            inner = ~(wall[:, :-1] | wall[:, 1:])
+            jump = (z[:, 1:] - z[:, :-1]) / dx
+            sn[:, :-1] = np.where(inner, jump, sn[:, :-1])
+            st[:, :-1] = np.where(inner, 0.5 * (geo[tangent][:, :-1] + geo[tangent][:, 1:]), st[:, :-1])
+        else:
+            inner = ~(wall[:-1, :] | wall[1:, :])
+            jump = (z[1:, :] - z[:-1, :]) / dx
+            sn[:-1, :] = np.where(inner, jump, sn[:-1, :])
+            st[:-1, :] = np.where(inner, 0.5 * (geo[tangent][:-1, :] + geo[tangent][1:, :]), st[:-1, :])
+        c2 = 1.0 / (1.0 + sn * sn + st * st)
+        geo[lc2] = c2
+        geo[lg] = g * (1.0 - c2 * sn * sn)
+        geo[ls] = sn
+
+
+def _differences(z: np.ndarray, wall: np.ndarray, dx: float) -> tuple[np.ndarray, np.ndarray]:
+    """Central differences of z, one-sided next to walls and edges, zero where both sides are walls."""
+    zz = np.where(wall, np.nan, z)
+    out = []
+    for axis in (1, 0):
+        plus = np.roll(zz, -1, axis)
+        minus = np.roll(zz, 1, axis)
+        if axis == 1:
+            plus[:, -1] = np.nan
+            minus[:, 0] = np.nan
+        else:
+            plus[-1, :] = np.nan
+            minus[0, :] = np.nan
+        central = (plus - minus) / (2 * dx)
+        fwd = (plus - zz) / dx
+        bwd = (zz - minus) / dx
+        d = np.where(np.isfinite(central), central, np.where(np.isfinite(fwd), fwd, bwd))
+        out.append(np.nan_to_num(d, nan=0.0))
+    return out[0], out[1]

@@ -1,0 +1,653 @@
+r"""Numba kernels of the depth-averaged flow: one SSP-RK2 (Heun) step over the active cells.
+
+State on the horizontal raster (cell = DEM node, area dx²), per unit density:
+
+* ``H`` = h / cos θ, the flow volume per horizontal area (h: thickness normal to the slope);
+* ``QX, QY`` = H u, H v, with (u, v) the horizontal components of the surface-tangent velocity.
+
+Equations (docs/flow.md derives them; c = cos θ, W = 1/c, M = I - c² ∇z ∇zᵀ, η = z + c² H):
+
+.. math::
+
+    \partial_t H + \nabla\cdot(H\mathbf u) = 0, \qquad
+    \partial_t (H\mathbf u) + \nabla\cdot(H\mathbf u\mathbf u) =
+      -g H M \nabla\eta - H\kappa c^2 \nabla z - \frac{\tau_b}{\rho}\,W \frac{\mathbf u}{|\mathbf U|}
+
+with κ = uᵀ (∇∇z) u and |U| = sqrt(u² + v² + (∇z·u)²) the speed along the surface. On an inclined plane
+they are exactly the slope-aligned shallow-flow (Savage-Hutter) equations.
+
+Numerics: per face a 1-D Riemann problem in D = c² H with gravity g M_nn (face averages), solved by HLL
+with the hydrostatic reconstruction of Audusse et al. (2004, SIAM J. Sci. Comput. 25, 2050) in the form
+of Chen & Noelle (2017, SIAM J. Numer. Anal. 55, 758: the face bed min(max(z_L, z_R), min(η_L, η_R)),
+which keeps the full bed step under a thin layer) and Audusse's second-order centred source; MUSCL slopes (generalised minmod) of D, η, u, v, first order next to dry or
+wall cells; the held part of the free-surface jump at a face between two cells at rest goes into an
+apparent topography (Bouchut 2004, *Nonlinear stability of finite volume methods for hyperbolic
+conservation laws*, §4; Mangeney-Castelnau et al. 2003, JGR 108(B11) 2527), so that Coulomb friction
+holds a pile at rest to round-off. Friction and drag act semi-implicitly on the speed along the surface:
+|U| ← max(0, |U| - dt a) / (1 + dt b |U|), which can stop a cell but never reverses it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# -- parameter slots of ``params`` (float64 array) -----------------------------------------------------
+P_G, P_RHO, P_LAW, P_MU, P_XI, P_TAU0, P_RS0, P_KAPPA, P_RLEN, P_BCONST, P_CURV, P_ENT, P_EB, \
+    P_RES, P_DRY, P_THETA, P_HOLD, NPARAMS = range(18)
+LAW_COULOMB, LAW_VOELLMY, LAW_SAMOSAT = 0, 1, 2
+
+# -- geometry layers of ``geo`` (float64 array of shape (NGEO, nrows, ncols)) --------------------------
+G_Z, G_C2, G_COS, G_ZX, G_ZY, G_HXX, G_HXY, G_HYY, G_GXX, G_GYY, G_GXY, G_C2FX, G_GFX, G_SFX, G_C2FY, G_GFY, \
+    G_SFY, NGEO = range(18)
+#: G_C2FX, G_GFX, G_SFX: cos² θ, g M_xx and the slope dz/dx of the face east of a cell (from the bed jump
+#: across it, so that the face problem sees the slope the bed reconstruction sees); G_*FY: face north
+
+# -- per-step outputs (``diag`` float64 array) ------------------------------------------------------
+D_OUTFLOW, D_ENTRAINED, D_CLIPPED, D_MAXSPEED, NDIAG = range(5)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _limited(a, b, theta):
+    """Generalised minmod slope of the differences a, b (theta in [1, 2]; 1 = minmod)."""
+    if a * b <= 0.0:
+        return 0.0
+    c = 0.5 * (a + b)
+    if a > 0.0:
+        return min(theta * a, c, theta * b)
+    return max(theta * a, c, theta * b)
+
+
+@njit(cache=True, error_model="numpy")
+def active_ranges(H, wall, margin, lo, hi):
+    """Per row, the column range [lo, hi] of wet cells grown by ``margin`` cells in both directions.
+
+    Rows without wet cells within ``margin`` rows get lo > hi. Returns the number of active cells.
+    """
+    nr, nc = H.shape
+    wlo = np.full(nr, nc, np.int64)
+    whi = np.full(nr, -1, np.int64)
+    for r in range(nr):
+        for c in range(nc):
+            if H[r, c] > 0.0:
+                if c < wlo[r]:
+                    wlo[r] = c
+                whi[r] = c
+    count = 0
+    for r in range(nr):
+        a, b = nc, -1
+        for rr in range(max(0, r - margin), min(nr, r + margin + 1)):
+            if whi[rr] >= 0:
+                a = min(a, wlo[rr])
+                b = max(b, whi[rr])
+        if b >= 0:
+            lo[r] = max(0, a - margin)
+            hi[r] = min(nc - 1, b + margin)
+            count += hi[r] - lo[r] + 1
+        else:
+            lo[r] = nc
+            hi[r] = -1
+    return count
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _speed(u, v, zx, zy):
+    w = zx * u + zy * v
+    return math.sqrt(u * u + v * v + w * w)
+
+
+@njit(cache=True, error_model="numpy")
+def max_wave_speed(H, QX, QY, geo, wall, lo, hi, dry, curv, dx):
+    """Largest (|u| + sqrt(g_x D)) + (|v| + sqrt(g_y D)) over the active cells (m/s; dt = CFL dx / it).
+
+    With ``curv`` the rate of the centrifugal terms (times dx) counts too, so that they stay stable.
+    """
+    nr = H.shape[0]
+    best = 0.0
+    for r in range(nr):
+        for c in range(lo[r], hi[r] + 1):
+            h = H[r, c]
+            if h <= 0.0 or wall[r, c]:
+                continue
+            d = geo[G_C2, r, c] * h
+            s = math.sqrt(geo[G_GXX, r, c] * d) + math.sqrt(geo[G_GYY, r, c] * d)
+            if d > dry:
+                u = QX[r, c] / h
+                v = QY[r, c] / h
+                s += abs(u) + abs(v)
+                if curv:
+                    # rate of the centrifugal terms, 2 |u| |Hz| |grad z| c^2 (times dx: compared with s / dx)
+                    hn = abs(geo[G_HXX, r, c]) + abs(geo[G_HXY, r, c]) + abs(geo[G_HYY, r, c])
+                    gz = abs(geo[G_ZX, r, c]) + abs(geo[G_ZY, r, c])
+                    k = 2.0 * (abs(u) + abs(v)) * hn * (gz * geo[G_C2, r, c] + 1.0) * dx
+                    if k > s:
+                        s = k
+            if s > best:
+                best = s
+    return best
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _hll(dl, ul, vl, dr, ur, vr, g):
+    """HLL flux (mass, normal momentum, tangential momentum) of the shallow-water system in D."""
+    if dl <= 0.0 and dr <= 0.0:
+        return 0.0, 0.0, 0.0
+    cl = math.sqrt(g * dl)
+    cr = math.sqrt(g * dr)
+    sl = min(ul - cl, ur - cr)
+    sr = max(ul + cl, ur + cr)
+    f0l, f1l, f2l = dl * ul, dl * ul * ul + 0.5 * g * dl * dl, dl * ul * vl
+    f0r, f1r, f2r = dr * ur, dr * ur * ur + 0.5 * g * dr * dr, dr * ur * vr
+    if sl >= 0.0:
+        return f0l, f1l, f2l
+    if sr <= 0.0:
+        return f0r, f1r, f2r
+    inv = 1.0 / (sr - sl)
+    f0 = (sr * f0l - sl * f0r + sl * sr * (dr - dl)) * inv
+    f1 = (sr * f1l - sl * f1r + sl * sr * (dr * ur - dl * ul)) * inv
+    f2 = (sr * f2l - sl * f2r + sl * sr * (dr * vr - dl * vl)) * inv
+    return f0, f1, f2
+
+
+@njit(cache=True, error_model="numpy")
+def _primitives(H, QX, QY, geo, wall, lo, hi, dry, D, ETA, U, V, REST):
+    nr = H.shape[0]
+    for r in range(nr):
+        for c in range(lo[r], hi[r] + 1):
+            h = H[r, c]
+            d = geo[G_C2, r, c] * h
+            D[r, c] = d
+            ETA[r, c] = geo[G_Z, r, c] + d
+            if d > dry and not wall[r, c]:
+                U[r, c] = QX[r, c] / h
+                V[r, c] = QY[r, c] / h
+            else:
+                U[r, c] = 0.0
+                V[r, c] = 0.0
+            REST[r, c] = 1 if (QX[r, c] == 0.0 and QY[r, c] == 0.0) else 0
+
+
+@njit(cache=True, error_model="numpy")
+def _slopes(D, ETA, U, V, wall, lo, hi, dry, theta, axis, SD, SE, SU, SV):
+    """Limited slopes along ``axis`` (0: x/columns, 1: y/rows); zero next to dry, wall or edge cells."""
+    nr, nc = D.shape
+    for r in range(nr):
+        for c in range(lo[r], hi[r] + 1):
+            SD[r, c] = 0.0
+            SE[r, c] = 0.0
+            SU[r, c] = 0.0
+            SV[r, c] = 0.0
+            if D[r, c] <= dry or wall[r, c]:
+                continue
+            if axis == 0:
+                if c == 0 or c == nc - 1:
+                    continue
+                rm, cm, rp, cp = r, c - 1, r, c + 1
+            else:
+                if r == 0 or r == nr - 1:
+                    continue
+                rm, cm, rp, cp = r - 1, c, r + 1, c
+            if wall[rm, cm] or wall[rp, cp] or D[rm, cm] <= dry or D[rp, cp] <= dry:
+                continue
+            SD[r, c] = _limited(D[r, c] - D[rm, cm], D[rp, cp] - D[r, c], theta)
+            SE[r, c] = _limited(ETA[r, c] - ETA[rm, cm], ETA[rp, cp] - ETA[r, c], theta)
+            SU[r, c] = _limited(U[r, c] - U[rm, cm], U[rp, cp] - U[r, c], theta)
+            SV[r, c] = _limited(V[r, c] - V[rm, cm], V[rp, cp] - V[r, c], theta)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _face(dl, el, ul, vl, dr, er, ur, vr, gf, c2f, hold, dmax, dry):
+    """Fluxes through one face (H units) and the hydrostatic corrections of both sides.
+
+    ``ul``/``ur`` are the normal, ``vl``/``vr`` the tangential velocities. Returns
+    (mass, normal momentum, tangential momentum, left correction, right correction).
+    """
+    zl = el - dl
+    zr = er - dr
+    inv = 1.0 / c2f
+    # a dry neighbour whose bed stands above the wet cell's surface is a bank: it reflects the wet
+    # cell's momentum as a wall does (the reconstruction alone would only push with the static pressure)
+    if dr <= dry and zr >= el and dl > dry:
+        f0, f1, f2 = _hll(dl, ul, vl, dl, -ul, vl, gf)
+        return 0.0, f1 * inv, 0.0, 0.0, 0.0
+    if dl <= dry and zl >= er and dr > dry:
+        f0, f1, f2 = _hll(dr, -ur, vr, dr, ur, vr, gf)
+        return 0.0, f1 * inv, 0.0, 0.0, 0.0
+    if hold:
+        jump = er - el
+        d = min(max(jump, -dmax), dmax)
+        zr -= d
+        er -= d
+    # hydrostatic reconstruction of Chen & Noelle (2017): the face bed never rises above either surface,
+    # so that a thin layer above a bed step feels the whole step (Audusse's max(zl, zr) would cut it)
+    zs = min(max(zl, zr), min(el, er))
+    dls = max(0.0, min(el - zs, dl))
+    drs = max(0.0, min(er - zs, dr))
+    if dls <= dry:
+        ul = 0.0
+        vl = 0.0
+    if drs <= dry:
+        ur = 0.0
+        vr = 0.0
+    f0, f1, f2 = _hll(dls, ul, vl, drs, ur, vr, gf)
+    k = 0.5 * gf * inv
+    # bed force between each cell's face value and the face bed: k (D + D*) / 2 (z* - z)
+    return f0 * inv, f1 * inv, f2 * inv, k * (dl + dls) * (zs - zl), k * (dr + drs) * (zs - zr)
+
+
+@njit(cache=True, error_model="numpy")
+def _rhs(H, QX, QY, geo, wall, lo, hi, params, dx, W, dH, dQX, dQY):
+    """Explicit right-hand side of the conservative system; returns the outflow rate (m³/s per rho)."""
+    nr, nc = H.shape
+    dry = params[P_DRY]
+    theta = params[P_THETA]
+    g = params[P_G]
+    hold_on = params[P_HOLD] > 0.0
+    curv = params[P_CURV] > 0.0
+    mu_hold = params[P_MU] * (2.0 if params[P_LAW] == LAW_SAMOSAT else 1.0)
+    D, ETA, U, V = W[0], W[1], W[2], W[3]
+    SDX, SEX, SUX, SVX = W[4], W[5], W[6], W[7]
+    SDY, SEY, SUY, SVY = W[8], W[9], W[10], W[11]
+    REST = W[12]
+    _primitives(H, QX, QY, geo, wall, lo, hi, dry, D, ETA, U, V, REST)
+    _slopes(D, ETA, U, V, wall, lo, hi, dry, theta, 0, SDX, SEX, SUX, SVX)
+    _slopes(D, ETA, U, V, wall, lo, hi, dry, theta, 1, SDY, SEY, SUY, SVY)
+    inv_dx = 1.0 / dx
+    outflow = 0.0
+    for r in range(nr):
+        for c in range(lo[r], hi[r] + 1):
+            dH[r, c] = 0.0
+            dQX[r, c] = 0.0
+            dQY[r, c] = 0.0
+    # -- x faces: between (r, c) and (r, c + 1); c = -1 and c = nc - 1 are the open grid edges --------
+    for r in range(nr):
+        if lo[r] > hi[r]:
+            continue
+        c_first = -1 if lo[r] == 0 else lo[r]
+        c_last = hi[r] if hi[r] == nc - 1 else hi[r] - 1
+        for c in range(c_first, c_last + 1):
+            left = c >= 0 and not wall[r, c]
+            right = c + 1 <= nc - 1 and not wall[r, c + 1]
+            if not left and not right:
+                continue
+            if (c < 0 or H[r, c] <= 0.0) and (c + 1 > nc - 1 or H[r, c + 1] <= 0.0):
+                continue
+            dl = el = ul = vl = dr = er = ur = vr = 0.0
+            if left:
+                dl = D[r, c] + 0.5 * SDX[r, c]
+                el = ETA[r, c] + 0.5 * SEX[r, c]
+                ul = U[r, c] + 0.5 * SUX[r, c]
+                vl = V[r, c] + 0.5 * SVX[r, c]
+            if right:
+                dr = D[r, c + 1] - 0.5 * SDX[r, c + 1]
+                er = ETA[r, c + 1] - 0.5 * SEX[r, c + 1]
+                ur = U[r, c + 1] - 0.5 * SUX[r, c + 1]
+                vr = V[r, c + 1] - 0.5 * SVX[r, c + 1]
+            hold = False
+            dmax = 0.0
+            if left and right:
+                c2f = geo[G_C2FX, r, c]
+                gf = geo[G_GFX, r, c]
+                if hold_on and REST[r, c] and REST[r, c + 1]:
+                    hold = True
+                    zxf = geo[G_SFX, r, c]
+                    dmax = mu_hold * math.sqrt(c2f) * dx * g / (gf * math.sqrt(1.0 + zxf * zxf))
+            elif left:          # wall or open edge on the right: mirror, or copy when flowing out
+                c2f, gf = geo[G_C2, r, c], geo[G_GXX, r, c]
+                dr, er, vr = dl, el, vl
+                ur = ul if (c + 1 > nc - 1 and ul > 0.0) else -ul
+            else:               # wall or open edge on the left
+                c2f, gf = geo[G_C2, r, c + 1], geo[G_GXX, r, c + 1]
+                dl, el, vl = dr, er, vr
+                ul = ur if (c < 0 and ur < 0.0) else -ur
+            fm, fn, ft, corr_l, corr_r = _face(dl, el, ul, vl, dr, er, ur, vr, gf, c2f, hold, dmax, dry)
+            if left and right:
+                dH[r, c] -= fm * inv_dx
+                dQX[r, c] -= (fn + corr_l) * inv_dx
+                dQY[r, c] -= ft * inv_dx
+                dH[r, c + 1] += fm * inv_dx
+                dQX[r, c + 1] += (fn + corr_r) * inv_dx
+                dQY[r, c + 1] += ft * inv_dx
+            elif left:
+                if c + 1 > nc - 1 and ul > 0.0:
+                    dH[r, c] -= fm * inv_dx
+                    dQY[r, c] -= ft * inv_dx
+                    outflow += fm * dx
+                dQX[r, c] -= (fn + corr_l) * inv_dx
+            else:
+                if c < 0 and ur < 0.0:
+                    dH[r, c + 1] += fm * inv_dx
+                    dQY[r, c + 1] += ft * inv_dx
+                    outflow -= fm * dx
+                dQX[r, c + 1] += (fn + corr_r) * inv_dx
+    # -- y faces: between (r, c) and (r + 1, c); r = -1 and r = nr - 1 are the open grid edges --------
+    for r in range(-1, nr):
+        ra = max(r, 0)
+        rb = min(r + 1, nr - 1)
+        a = min(lo[ra], lo[rb])
+        b = max(hi[ra], hi[rb])
+        for c in range(a, b + 1):
+            low = r >= 0 and not wall[r, c]
+            up = r + 1 <= nr - 1 and not wall[r + 1, c]
+            if not low and not up:
+                continue
+            if (r < 0 or H[r, c] <= 0.0) and (r + 1 > nr - 1 or H[r + 1, c] <= 0.0):
+                continue
+            dl = el = ul = vl = dr = er = ur = vr = 0.0
+            if low:
+                if c >= lo[r] and c <= hi[r]:
+                    dl = D[r, c] + 0.5 * SDY[r, c]
+                    el = ETA[r, c] + 0.5 * SEY[r, c]
+                    ul = V[r, c] + 0.5 * SVY[r, c]
+                    vl = U[r, c] + 0.5 * SUY[r, c]
+                else:
+                    dl = geo[G_C2, r, c] * H[r, c]
+                    el = geo[G_Z, r, c] + dl
+                    if dl > dry:
+                        ul = QY[r, c] / H[r, c]
+                        vl = QX[r, c] / H[r, c]
+            if up:
+                if c >= lo[r + 1] and c <= hi[r + 1]:
+                    dr = D[r + 1, c] - 0.5 * SDY[r + 1, c]
+                    er = ETA[r + 1, c] - 0.5 * SEY[r + 1, c]
+                    ur = V[r + 1, c] - 0.5 * SVY[r + 1, c]
+                    vr = U[r + 1, c] - 0.5 * SUY[r + 1, c]
+                else:
+                    dr = geo[G_C2, r + 1, c] * H[r + 1, c]
+                    er = geo[G_Z, r + 1, c] + dr
+                    if dr > dry:
+                        ur = QY[r + 1, c] / H[r + 1, c]
+                        vr = QX[r + 1, c] / H[r + 1, c]
+            hold = False
+            dmax = 0.0
+            if low and up:
+                c2f = geo[G_C2FY, r, c]
+                gf = geo[G_GFY, r, c]
+                if hold_on and QX[r, c] == 0.0 and QY[r, c] == 0.0 and QX[r + 1, c] == 0.0 \
+                        and QY[r + 1, c] == 0.0:
+                    hold = True
+                    zyf = geo[G_SFY, r, c]
+                    dmax = mu_hold * math.sqrt(c2f) * dx * g / (gf * math.sqrt(1.0 + zyf * zyf))
+            elif low:
+                c2f, gf = geo[G_C2, r, c], geo[G_GYY, r, c]
+                dr, er, vr = dl, el, vl
+                ur = ul if (r + 1 > nr - 1 and ul > 0.0) else -ul
+            else:
+                c2f, gf = geo[G_C2, r + 1, c], geo[G_GYY, r + 1, c]
+                dl, el, vl = dr, er, vr
+                ul = ur if (r < 0 and ur < 0.0) else -ur
+            fm, fn, ft, corr_l, corr_r = _face(dl, el, ul, vl, dr, er, ur, vr, gf, c2f, hold, dmax, dry)
+            if low and up:
+                dH[r, c] -= fm * inv_dx
+                dQY[r, c] -= (fn + corr_l) * inv_dx
+                dQX[r, c] -= ft * inv_dx
+                dH[r + 1, c] += fm * inv_dx
+                dQY[r + 1, c] += (fn + corr_r) * inv_dx
+                dQX[r + 1, c] += ft * inv_dx
+            elif low:
+                if r + 1 > nr - 1 and ul > 0.0:
+                    dH[r, c] -= fm * inv_dx
+                    dQX[r, c] -= ft * inv_dx
+                    outflow += fm * dx
+                dQY[r, c] -= (fn + corr_l) * inv_dx
+            else:
+                if r < 0 and ur < 0.0:
+                    dH[r + 1, c] += fm * inv_dx
+                    dQX[r + 1, c] += ft * inv_dx
+                    outflow -= fm * dx
+                dQY[r + 1, c] += (fn + corr_r) * inv_dx
+    # -- cell sources: second-order bed term, cross terms of M, geometric curvature ------------------
+    for r in range(nr):
+        for c in range(lo[r], hi[r] + 1):
+            h = H[r, c]
+            if h <= 0.0 or wall[r, c]:
+                continue
+            dm = D[r, c]
+            zm = geo[G_Z, r, c]
+            kc = geo[G_GXX, r, c] / geo[G_C2, r, c]
+            # x direction
+            kr = _face_k(geo, wall, r, c, r, c + 1, G_GFX, G_C2FX, r, c, kc)
+            kl = _face_k(geo, wall, r, c, r, c - 1, G_GFX, G_C2FX, r, c - 1, kc)
+            a = dm + 0.5 * SDX[r, c]
+            b = dm - 0.5 * SDX[r, c]
+            za = ETA[r, c] + 0.5 * SEX[r, c] - a
+            zb = ETA[r, c] - 0.5 * SEX[r, c] - b
+            dQX[r, c] -= inv_dx * (kr * 0.5 * (a + dm) * (za - zm) + kl * 0.5 * (dm + b) * (zm - zb)
+                                   - 0.5 * (kr - kl) * dm * dm)
+            # y direction
+            kc = geo[G_GYY, r, c] / geo[G_C2, r, c]
+            kr = _face_k(geo, wall, r, c, r + 1, c, G_GFY, G_C2FY, r, c, kc)
+            kl = _face_k(geo, wall, r, c, r - 1, c, G_GFY, G_C2FY, r - 1, c, kc)
+            a = dm + 0.5 * SDY[r, c]
+            b = dm - 0.5 * SDY[r, c]
+            za = ETA[r, c] + 0.5 * SEY[r, c] - a
+            zb = ETA[r, c] - 0.5 * SEY[r, c] - b
+            dQY[r, c] -= inv_dx * (kr * 0.5 * (a + dm) * (za - zm) + kl * 0.5 * (dm + b) * (zm - zb)
+                                   - 0.5 * (kr - kl) * dm * dm)
+            u = U[r, c]
+            v = V[r, c]
+            gxy = geo[G_GXY, r, c]
+            if gxy != 0.0:
+                ex = _eta_difference(ETA, geo, wall, H, r, c, 0, nr, nc) * inv_dx
+                ey = _eta_difference(ETA, geo, wall, H, r, c, 1, nr, nc) * inv_dx
+                dQX[r, c] -= gxy * h * ey
+                dQY[r, c] -= gxy * h * ex
+            if curv and (u != 0.0 or v != 0.0):
+                kap = geo[G_HXX, r, c] * u * u + 2.0 * geo[G_HXY, r, c] * u * v + geo[G_HYY, r, c] * v * v
+                f = h * kap * geo[G_C2, r, c]
+                dQX[r, c] -= f * geo[G_ZX, r, c]
+                dQY[r, c] -= f * geo[G_ZY, r, c]
+    return outflow
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _face_k(geo, wall, r, c, r2, c2, glayer, clayer, rf, cf, kc):
+    """Coefficient g M_nn / c² of the face between (r, c) and (r2, c2) (stored at (rf, cf)), as the face
+    fluxes use it; ``kc`` (the cell's own) at walls and grid edges."""
+    nr, nc = wall.shape
+    if r2 < 0 or r2 >= nr or c2 < 0 or c2 >= nc or wall[r2, c2]:
+        return kc
+    return geo[glayer, rf, cf] / geo[clayer, rf, cf]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _eta_difference(ETA, geo, wall, H, r, c, axis, nr, nc):
+    """Centred difference of η over two cells (one-sided at walls and edges; a dry bank above η is flat)."""
+    e0 = ETA[r, c]
+    if axis == 0:
+        rm, cm, rp, cp = r, c - 1, r, c + 1
+        inside_m, inside_p = c > 0, c < nc - 1
+    else:
+        rm, cm, rp, cp = r - 1, c, r + 1, c
+        inside_m, inside_p = r > 0, r < nr - 1
+    em = e0
+    ep = e0
+    span = 0.0
+    if inside_m and not wall[rm, cm]:
+        em = geo[G_Z, rm, cm] + geo[G_C2, rm, cm] * H[rm, cm]
+        if H[rm, cm] <= 0.0 and em > e0:
+            em = e0
+        span += 1.0
+    if inside_p and not wall[rp, cp]:
+        ep = geo[G_Z, rp, cp] + geo[G_C2, rp, cp] * H[rp, cp]
+        if H[rp, cp] <= 0.0 and ep > e0:
+            ep = e0
+        span += 1.0
+    if span == 0.0:
+        return 0.0
+    return (ep - em) / span
+
+
+@njit(cache=True, error_model="numpy")
+def _update(H0, QX0, QY0, H, QX, QY, dH, dQX, dQY, dt, lo, hi, wall, geo, dry, diag):
+    """H = H0 + dt dH (likewise Q); clip round-off negatives (counted) and stop sub-dry cells."""
+    nr = H.shape[0]
+    for r in range(nr):
+        for c in range(lo[r], hi[r] + 1):
+            if wall[r, c]:
+                continue
+            h = H0[r, c] + dt * dH[r, c]
+            qx = QX0[r, c] + dt * dQX[r, c]
+            qy = QY0[r, c] + dt * dQY[r, c]
+            if h <= 0.0:
+                diag[D_CLIPPED] -= h
+                h = 0.0
+            if h * geo[G_C2, r, c] <= dry:
+                qx = 0.0
+                qy = 0.0
+            H[r, c] = h
+            QX[r, c] = qx
+            QY[r, c] = qy
+
+
+@njit(cache=True, error_model="numpy")
+def _resist(H, QX, QY, E, RES, geo, wall, lo, hi, params, dt, diag):
+    """Friction, turbulent drag, forest drag (semi-implicit on the speed) and entrainment of one stage."""
+    nr = H.shape[0]
+    g = params[P_G]
+    rho = params[P_RHO]
+    law = params[P_LAW]
+    mu = params[P_MU]
+    curv = params[P_CURV] > 0.0
+    ent = params[P_ENT] > 0.0
+    res = params[P_RES] > 0.0
+    dry = params[P_DRY]
+    for r in range(nr):
+        for c in range(lo[r], hi[r] + 1):
+            hh = H[r, c]
+            if hh <= 0.0 or wall[r, c]:
+                continue
+            cos = geo[G_COS, r, c]
+            h = cos * hh
+            if h <= dry:
+                QX[r, c] = 0.0
+                QY[r, c] = 0.0
+                continue
+            u = QX[r, c] / hh
+            v = QY[r, c] / hh
+            zx = geo[G_ZX, r, c]
+            zy = geo[G_ZY, r, c]
+            s = _speed(u, v, zx, zy)
+            gn = g * cos
+            if curv:
+                kap = geo[G_HXX, r, c] * u * u + 2.0 * geo[G_HXY, r, c] * u * v + geo[G_HYY, r, c] * v * v
+                gn += cos * kap
+                if gn < 0.0:
+                    gn = 0.0
+            # decelerations along the surface: a (constant part, m/s²) and b |U|² (b in 1/m)
+            if law == LAW_COULOMB:
+                a = mu * gn
+                b = 0.0
+            elif law == LAW_VOELLMY:
+                a = mu * gn
+                b = g / (params[P_XI] * h)
+            else:
+                sigma = rho * gn * h
+                rs = rho * s * s / (sigma + 0.001)
+                rs0 = params[P_RS0]
+                a = params[P_TAU0] / (rho * h) + mu * gn * (1.0 + rs0 / (rs0 + rs))
+                div = h / params[P_RLEN]
+                if div < 1.0:
+                    div = 1.0
+                div = math.log(div) / params[P_KAPPA] + params[P_BCONST]
+                b = 1.0 / (div * div * h)
+            tau = rho * h * (a + b * s * s)
+            bt = b
+            if res:
+                bt += RES[r, c]
+            s_new = max(0.0, s - dt * a) / (1.0 + dt * bt * s)
+            scale = s_new / s if s > 0.0 else 0.0
+            QX[r, c] *= scale
+            QY[r, c] *= scale
+            if ent and E[r, c] > 0.0 and s > 0.0:
+                take = tau * s / params[P_EB] / cos * dt      # kg per horizontal m²
+                if take > E[r, c]:
+                    take = E[r, c]
+                E[r, c] -= take
+                H[r, c] += take / rho
+                diag[D_ENTRAINED] += take
+
+
+@njit(cache=True, error_model="numpy")
+def heun_step(H, QX, QY, E, RES, geo, wall, lo, hi, params, dx, dt, W, diag):
+    """One SSP-RK2 (Heun) step: U1 = R(U + dt L(U)), U2 = R(U1 + dt L(U1)), U ← (U + U2)/2.
+
+    R applies the resistances of the stage. ``W`` is scratch space of shape (>= 21, nrows, ncols).
+    ``diag`` receives the outflow volume (per rho, m³), entrained mass (kg per m², summed over cells),
+    clipped volume and the largest speed.
+    """
+    nr = H.shape[0]
+    dH, dQX, dQY = W[13], W[14], W[15]
+    H1, QX1, QY1 = W[16], W[17], W[18]
+    E1 = W[19]
+    for r in range(nr):
+        for c in range(lo[r], hi[r] + 1):
+            E1[r, c] = E[r, c]
+    dry = params[P_DRY]
+    out1 = _rhs(H, QX, QY, geo, wall, lo, hi, params, dx, W, dH, dQX, dQY)
+    _update(H, QX, QY, H1, QX1, QY1, dH, dQX, dQY, dt, lo, hi, wall, geo, dry, diag)
+    e0 = diag[D_ENTRAINED]
+    _resist(H1, QX1, QY1, E1, RES, geo, wall, lo, hi, params, dt, diag)
+    e1 = diag[D_ENTRAINED] - e0
+    out2 = _rhs(H1, QX1, QY1, geo, wall, lo, hi, params, dx, W, dH, dQX, dQY)
+    _update(H1, QX1, QY1, H1, QX1, QY1, dH, dQX, dQY, dt, lo, hi, wall, geo, dry, diag)
+    e0 = diag[D_ENTRAINED]
+    _resist(H1, QX1, QY1, E1, RES, geo, wall, lo, hi, params, dt, diag)
+    e2 = diag[D_ENTRAINED] - e0
+    diag[D_ENTRAINED] += -(e1 + e2) + 0.5 * (e1 + e2)
+    diag[D_OUTFLOW] += 0.5 * dt * (out1 + out2)
+    best = 0.0
+    for r in range(nr):
+        for c in range(lo[r], hi[r] + 1):
+            if wall[r, c]:
+                continue
+            H[r, c] = 0.5 * (H[r, c] + H1[r, c])
+            QX[r, c] = 0.5 * (QX[r, c] + QX1[r, c])
+            QY[r, c] = 0.5 * (QY[r, c] + QY1[r, c])
+            E[r, c] = 0.5 * (E[r, c] + E1[r, c])
+            if H[r, c] * geo[G_C2, r, c] <= dry:
+                QX[r, c] = 0.0
+                QY[r, c] = 0.0
+            elif H[r, c] > 0.0:
+                s = _speed(QX[r, c] / H[r, c], QY[r, c] / H[r, c], geo[G_ZX, r, c], geo[G_ZY, r, c])
+                if s > best:
+                    best = s
+    diag[D_MAXSPEED] = best
+
+
+@njit(cache=True, error_model="numpy")
+def record_peaks(H, QX, QY, geo, wall, lo, hi, t, rho, threshold, HMAX, SMAX, PMAX, TARR):
+    """Update peak thickness (slope-normal, m), speed (m/s), pressure (kPa) and arrival time (s).
+
+    Returns (mass per rho: Σ H, kinetic energy per rho per dx²: Σ H |U|²/2, Σ H z, active cells).
+    """
+    nr = H.shape[0]
+    vol = 0.0
+    ke = 0.0
+    pot = 0.0
+    moving = 0
+    for r in range(nr):
+        for c in range(lo[r], hi[r] + 1):
+            hh = H[r, c]
+            if hh <= 0.0 or wall[r, c]:
+                continue
+            vol += hh
+            h = geo[G_COS, r, c] * hh
+            s = _speed(QX[r, c] / hh, QY[r, c] / hh, geo[G_ZX, r, c], geo[G_ZY, r, c])
+            ke += 0.5 * hh * s * s
+            pot += hh * geo[G_Z, r, c]
+            if s > 0.0:
+                moving += 1
+            if h > threshold:
+                if h > HMAX[r, c]:
+                    HMAX[r, c] = h
+                if s > SMAX[r, c]:
+                    SMAX[r, c] = s
+                p = rho * s * s / 1000.0
+                if p > PMAX[r, c]:
+                    PMAX[r, c] = p
+                if TARR[r, c] < 0.0:
+                    TARR[r, c] = t
+    return vol, ke, pot, moving
