@@ -83,6 +83,17 @@ def _face_layers(geo: np.ndarray, wall: np.ndarray, dx: float, g: float) -> None
         geo[ls] = sn
 
 
+def grid_terrain(grid):
+    """A :class:`dem_terrains.Terrain` of a bare Landlab grid (bicubic sampler of its elevations)."""
+    from dem_terrains import BicubicSampler, Terrain
+    from dem_terrains.raster import grid_transform
+
+    z = grid.at_node["topographic__elevation"]
+    nodata = np.isnan(z) | (grid.status_at_node == grid.BC_NODE_IS_CLOSED)
+    return Terrain(grid, BicubicSampler.from_grid(grid), transform=grid_transform(grid), nodata_mask=nodata,
+                   name="grid", source="landlab grid")
+
+
 def _differences(z: np.ndarray, wall: np.ndarray, dx: float) -> tuple[np.ndarray, np.ndarray]:
     """Central differences of z, one-sided next to walls and edges, zero where both sides are walls."""
     zz = np.where(wall, np.nan, z)
