@@ -11,9 +11,12 @@ Equations (docs/flow.md derives them; c = cos θ, W = 1/c, M = I - c² ∇z ∇z
 
     \partial_t H + \nabla\cdot(H\mathbf u) = 0, \qquad
     \partial_t (H\mathbf u) + \nabla\cdot(H\mathbf u\mathbf u) =
-      -g H M \nabla\eta - H\kappa c^2 \nabla z - \frac{\tau_b}{\rho}\,W \frac{\mathbf u}{|\mathbf U|}
+      -g H M \nabla\eta - \frac{\tau_b}{\rho}\,W \frac{\mathbf u}{|\mathbf U|}
 
-with κ = uᵀ (∇∇z) u and |U| = sqrt(u² + v² + (∇z·u)²) the speed along the surface. On an inclined plane
+with |U| = sqrt(u² + v² + (∇z·u)²) the speed along the surface. The centrifugal part of the normal force
+(κ = uᵀ(∇∇z)u) enters σ only, with the ``curvature`` effect; its tangential counterpart -H κ c² ∇z, which
+keeps |U| across a bend, is not in the model (explicitly it was unstable on DEM curvature; docs/flow.md).
+On an inclined plane
 they are exactly the slope-aligned shallow-flow (Savage-Hutter) equations.
 
 Numerics: per face a 1-D Riemann problem in D = c² H with gravity g M_nn (face averages), solved by HLL
@@ -38,6 +41,8 @@ from numba import njit
 P_G, P_RHO, P_LAW, P_MU, P_XI, P_TAU0, P_RS0, P_KAPPA, P_RLEN, P_BCONST, P_CURV, P_ENT, P_EB, \
     P_RES, P_DRY, P_THETA, P_HOLD, NPARAMS = range(18)
 LAW_COULOMB, LAW_VOELLMY, LAW_SAMOSAT = 0, 1, 2
+#: below this D (m) velocities are desingularised (thin fronts)
+THIN_M = 1e-3
 
 # -- geometry layers of ``geo`` (float64 array of shape (NGEO, nrows, ncols)) --------------------------
 G_Z, G_C2, G_COS, G_ZX, G_ZY, G_HXX, G_HXY, G_HYY, G_GXX, G_GYY, G_GXY, G_C2FX, G_GFX, G_SFX, G_C2FY, G_GFY, \
@@ -102,7 +107,7 @@ def _speed(u, v, zx, zy):
 def max_wave_speed(H, QX, QY, geo, wall, lo, hi, dry, curv, dx):
     """Largest (|u| + sqrt(g_x D)) + (|v| + sqrt(g_y D)) over the active cells (m/s; dt = CFL dx / it).
 
-    With ``curv`` the rate of the centrifugal terms (times dx) counts too, so that they stay stable.
+    ``curv`` and ``dx`` are kept for the call signature (the centrifugal term changes friction only).
     """
     nr = H.shape[0]
     best = 0.0
@@ -117,13 +122,6 @@ def max_wave_speed(H, QX, QY, geo, wall, lo, hi, dry, curv, dx):
                 u = QX[r, c] / h
                 v = QY[r, c] / h
                 s += abs(u) + abs(v)
-                if curv:
-                    # rate of the centrifugal terms, 2 |u| |Hz| |grad z| c^2 (times dx: compared with s / dx)
-                    hn = abs(geo[G_HXX, r, c]) + abs(geo[G_HXY, r, c]) + abs(geo[G_HYY, r, c])
-                    gz = abs(geo[G_ZX, r, c]) + abs(geo[G_ZY, r, c])
-                    k = 2.0 * (abs(u) + abs(v)) * hn * (gz * geo[G_C2, r, c] + 1.0) * dx
-                    if k > s:
-                        s = k
             if s > best:
                 best = s
     return best
@@ -398,7 +396,7 @@ def _rhs(H, QX, QY, geo, wall, lo, hi, params, dx, W, dH, dQX, dQY):
                     dQX[r + 1, c] += ft * inv_dx
                     outflow -= fm * dx
                 dQY[r + 1, c] += (fn + corr_r) * inv_dx
-    # -- cell sources: second-order bed term, cross terms of M, geometric curvature ------------------
+    # -- cell sources: second-order bed term and the cross terms of M --------------------------------
     for r in range(nr):
         for c in range(lo[r], hi[r] + 1):
             h = H[r, c]
@@ -434,11 +432,6 @@ def _rhs(H, QX, QY, geo, wall, lo, hi, params, dx, W, dH, dQX, dQY):
                 ey = _eta_difference(ETA, geo, wall, H, r, c, 1, nr, nc) * inv_dx
                 dQX[r, c] -= gxy * h * ey
                 dQY[r, c] -= gxy * h * ex
-            if curv and (u != 0.0 or v != 0.0):
-                kap = geo[G_HXX, r, c] * u * u + 2.0 * geo[G_HXY, r, c] * u * v + geo[G_HYY, r, c] * v * v
-                f = h * kap * geo[G_C2, r, c]
-                dQX[r, c] -= f * geo[G_ZX, r, c]
-                dQY[r, c] -= f * geo[G_ZY, r, c]
     return outflow
 
 
@@ -494,9 +487,17 @@ def _update(H0, QX0, QY0, H, QX, QY, dH, dQX, dQY, dt, lo, hi, wall, geo, dry, d
             if h <= 0.0:
                 diag[D_CLIPPED] -= h
                 h = 0.0
-            if h * geo[G_C2, r, c] <= dry:
+            d = h * geo[G_C2, r, c]
+            if d <= dry:
                 qx = 0.0
                 qy = 0.0
+            elif d < THIN_M:
+                # desingularised velocity of a thin cell (Kurganov & Petrova 2007, eq. 2.17):
+                # u = sqrt(2) H q / sqrt(H^4 + max(H^4, eps^4)), so that q / H stays bounded as H -> 0
+                e4 = (THIN_M / geo[G_C2, r, c]) ** 4
+                f = math.sqrt(2.0) * h * h / math.sqrt(h ** 4 + max(h ** 4, e4))
+                qx *= f
+                qy *= f
             H[r, c] = h
             QX[r, c] = qx
             QY[r, c] = qy

@@ -23,6 +23,8 @@ from runout.flow.geometry import cell_geometry
 G = 9.81
 #: cells of margin around the wet cells (two stages of < 1 cell each, plus the MUSCL stencil)
 MARGIN = 3
+#: a run whose CFL time step falls below this stops with end_reason "time_step_collapsed" (s)
+DT_MIN_S = 1e-4
 
 
 @dataclass(frozen=True)
@@ -157,7 +159,7 @@ class FlowModel:
         if "resistance" in self.effects:
             RES = self.effects["resistance"].coefficient(self.terrain).reshape(shape).astype(float)
         erodible0 = float(E.sum() * cell)
-        W = np.zeros((20,) + shape)
+        W = np.zeros((22,) + shape)
         lo = np.zeros(shape[0], np.int64)
         hi = np.zeros(shape[0], np.int64)
         HMAX = np.zeros(shape)
@@ -200,6 +202,9 @@ class FlowModel:
                 reason = "no_flowing_mass"
                 break
             dt = min(num.cfl * dx / speed, num.dt_max_s, num.t_max_s - t)
+            if dt < DT_MIN_S and t + dt < num.t_max_s:
+                reason = "time_step_collapsed"
+                break
             K.heun_step(H, QX, QY, E, RES, self.geo, self.wall, lo, hi, params, dx, dt, W, diag)
             t += dt
             steps += 1
