@@ -14,6 +14,7 @@ ORDER = 50
 BENCHMARKS = {
     "terrain": "dem_terrains.bench:run_benchmark",
     "pointmass": "runout.pointmass.bench:run_benchmark",
+    "flow": "runout.accuracy.flow:run_benchmark",
     "mps": "mps.bench:run_benchmark",
     "granular": "mps.granular.bench:run_benchmark",
     "glide": "mps.glide.bench:run_benchmark",
