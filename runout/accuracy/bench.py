@@ -18,8 +18,8 @@ from pathlib import Path
 from runout.errors import InputError
 
 #: model -> module with ``ladders(quick)``
-MODULES = {"pointmass": "runout.accuracy.pointmass", "flow": "runout.accuracy.flow", "mps": "runout.accuracy.mps",
-           "granular": "runout.accuracy.granular"}
+MODULES = {"pointmass": "runout.accuracy.pointmass", "mps": "runout.accuracy.mps",
+           "granular": "runout.accuracy.granular", "flow": "runout.accuracy.flow"}
 DEFAULT_OUT = Path("runout-output") / "accuracy"
 
 
