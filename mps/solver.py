@@ -287,6 +287,11 @@ class Simulation:
                 self.runner.reset()
             self.update_neighbors(force=forced)
             dt = self.guarded_step(dt)
+        except SimulationError as exc:  # say where and what to change (one line for the CLI, exit 3)
+            where = ("" if " step " in str(exc)
+                     else f" at step {self.step_count + 1} (t = {self.t:.6g} s, dt = {dt:.3g} s)")
+            raise SimulationError(f"{exc}{where}; try a smaller numerics.dt_max_s or numerics.courant, or a "
+                                  "larger numerics.l0_m") from None
         finally:
             numba.set_num_threads(previous)
             self.step_seconds += time.perf_counter() - start

@@ -3,18 +3,23 @@
 Every run writes, next to the model's own products, ``summary.json`` (the model's figures plus the
 scene echoed back, its hash, the active effects, version and wall time) and ``scene.toml`` (the scene
 with every default filled in), so that a result always travels with the configuration that made it.
+``scene.toml`` is written before the model starts and ``summary.json`` after everything else: a folder
+without ``summary.json`` holds an unfinished run. A run owns its folder (:mod:`runout.io.outdir`).
 """
 
 from __future__ import annotations
 
 import json
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
 from runout import __version__
+from runout.errors import InputError
 from runout.io.atomic import write_text
+from runout.io.outdir import check_writable, claim_output_dir
 from runout.models import RunOptions, model_output_dir
 from runout.scene.load import Scene
 
@@ -40,8 +45,12 @@ def write_json(path: str | Path, data: dict) -> Path:
     return write_text(path, json.dumps(_jsonable(data), indent=2, allow_nan=False) + "\n")
 
 
+#: models whose runs save checkpoints and can be resumed
+RESUMABLE_MODELS = ("mps", "granular")
+
+
 def run_scene(scene: Scene, *, out_dir: str | Path | None = None, resume: bool = False,
-              progress: bool = True) -> tuple[dict, Path]:
+              progress: bool = True, overwrite: bool = False) -> tuple[dict, Path]:
     """Run ``scene``; return its summary and the output directory.
 
     Parameters
@@ -54,12 +63,38 @@ def run_scene(scene: Scene, *, out_dir: str | Path | None = None, resume: bool =
         Continue from the checkpoints in the output directory.
     progress : bool
         Allow a progress bar (shown only on a terminal).
+    overwrite : bool
+        Clear an output folder that holds another scene's run instead of refusing it.
+
+    Raises
+    ------
+    InputError
+        If the output folder cannot be written or holds another scene's run (see
+        :func:`runout.io.outdir.claim_output_dir`), or if ``resume`` is asked of a model without
+        checkpoints or of a folder that does not exist.
     """
     directory = model_output_dir(out_dir, scene.values["output"]["directory"])
-    directory.mkdir(parents=True, exist_ok=True)
+    created = not directory.exists()
+    if resume:
+        if scene.model not in RESUMABLE_MODELS:
+            raise InputError(f"--resume: {scene.model!r} runs are not checkpointed (only "
+                             f"{' and '.join(RESUMABLE_MODELS)} runs are); run the scene again without --resume")
+        if not check_writable(directory).is_dir():
+            raise InputError(f"--resume {directory}: no such folder")
+    else:
+        note = claim_output_dir(directory, scene_toml=scene.to_toml(), inputs=scene.to_dict(),
+                                source=scene.source, overwrite=overwrite)
+        if note:
+            print(note, file=sys.stderr)
+        write_text(directory / "scene.toml", scene.to_toml())
     options = RunOptions(out_dir=directory, resume=resume, progress=progress)
     start = time.perf_counter()
-    summary = dict(scene.spec.run(scene, options))
+    try:
+        summary = dict(scene.spec.run(scene, options))
+    except InputError:
+        if not resume:  # refused input leaves nothing behind (a crash leaves scene.toml: an unfinished run)
+            _undo_claim(directory, created)
+        raise
     summary.update({
         "model": scene.model,
         "active_effects": list(scene.active_effects),
@@ -69,9 +104,15 @@ def run_scene(scene: Scene, *, out_dir: str | Path | None = None, resume: bool =
         "wall_time_s": time.perf_counter() - start,
         "scene": scene.to_dict(),
     })
-    write_json(directory / "summary.json", summary)
-    write_text(directory / "scene.toml", scene.to_toml())
+    write_json(directory / "summary.json", summary)  # last: its presence marks a finished run
     return summary, directory
+
+
+def _undo_claim(directory: Path, created: bool) -> None:
+    """Remove the ``scene.toml`` of a run refused before it wrote anything else (and its new folder)."""
+    (directory / "scene.toml").unlink(missing_ok=True)
+    if created and directory.is_dir() and not any(directory.iterdir()):
+        directory.rmdir()
 
 
 def print_summary(summary: dict, out_dir: Path) -> None:

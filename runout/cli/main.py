@@ -26,6 +26,10 @@ def _command_modules():
     return sorted(mods, key=lambda m: (getattr(m, "ORDER", 100), m.NAME))
 
 
+#: exit code of a run stopped by a :class:`runout.errors.SimulationError`
+EXIT_SIMULATION = 3
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors and exit code 2 (argparse's own code for usage errors)."""
 
@@ -48,19 +52,26 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; return the exit code (0 ok, 2 bad input, 1 failure)."""
+    """Run the command line; return the exit code.
+
+    0 ok, 2 bad input (one line), 3 a run that could not continue (:class:`runout.errors.SimulationError`,
+    one line with the step, time and what to change), 130 interrupted, 1 any other failure.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if getattr(args, "_run", None) is None:
         parser.print_help()
         return 2
-    from runout.errors import InputError
+    from runout.errors import InputError, SimulationError
 
     try:
         return int(args._run(args) or 0)
     except InputError as exc:
         print(f"runout {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except SimulationError as exc:
+        print(f"runout {args.command}: simulation failed: {' '.join(str(exc).split())}", file=sys.stderr)
+        return EXIT_SIMULATION
     except KeyboardInterrupt:
         print(f"runout {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -2,7 +2,8 @@
 
 A checkpoint is an ``.npz`` file in ``<out_dir>/checkpoints/`` holding named arrays and scalars plus the
 hash of the scene that produced it. Resuming with a different scene is an error, not a silent mix.
-Models decide *when* to checkpoint; to make a resumed run equal the uninterrupted one, they must save
+A checkpoint cut short (a disk full, a killed copy) is moved aside as ``*.damaged`` and the run resumes
+from the newest intact one, saying so on standard error. Models decide *when* to checkpoint; to make a resumed run equal the uninterrupted one, they must save
 everything the next step reads (including random-generator state and solver warm starts) and save at
 step counts, never at wall-clock times.
 """
@@ -11,6 +12,8 @@ from __future__ import annotations
 
 import json
 import re
+import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -58,21 +61,50 @@ class Checkpointer:
         return sorted(p for p in self.directory.iterdir() if _NAME.match(p.name))
 
     def latest(self) -> tuple[int, dict] | None:
-        """``(step, state)`` of the newest checkpoint, or ``None`` if there is none.
+        """``(step, state)`` of the newest intact checkpoint, or ``None`` if there is none.
+
+        A newer checkpoint that cannot be read is renamed to ``<name>.damaged`` (so that pruning and
+        later saves ignore it) and one line on standard error says which checkpoint the run resumes from.
 
         Raises
         ------
         InputError
-            If the checkpoint was written by a different scene.
+            If the checkpoint was written by a different scene, or if every checkpoint is damaged.
         """
         paths = self.paths()
         if not paths:
             return None
-        with np.load(paths[-1]) as data:
-            header = json.loads(bytes(data["__header__"]).decode())
-            if header["scene_hash"] != self.scene_hash:
-                raise InputError(f"{paths[-1]}: checkpoint was written by scene {header['scene_hash']}, "
+        damaged: list[Path] = []
+        for path in reversed(paths):
+            try:
+                header, state = _read(path)
+            except _DAMAGE as exc:
+                damaged.append(path)
+                reason = f"{type(exc).__name__}: {exc}"
+                continue
+            if header.get("scene_hash") != self.scene_hash:
+                raise InputError(f"{path}: checkpoint was written by scene {header.get('scene_hash')}, "
                                  f"not by this scene ({self.scene_hash}); resume with the same scene")
-            state = {k[2:]: data[k] for k in data.files if k.startswith("a_")}
-        state.update(header["meta"])
-        return header["step"], state
+            for bad in damaged:
+                bad.rename(bad.with_name(bad.name + ".damaged"))
+            if damaged:
+                print(f"runout: checkpoint {damaged[0].name} is damaged ({reason}); moved aside, resuming from "
+                      f"{path.name} (step {header['step']})", file=sys.stderr)
+            state.update(header["meta"])
+            return header["step"], state
+        raise InputError(f"{self.directory}: every checkpoint is damaged (newest: {damaged[0].name}, {reason}); "
+                         "run again without --resume")
+
+
+#: what reading a cut-short or corrupted .npz raises
+_DAMAGE = (zipfile.BadZipFile, EOFError, OSError, KeyError, ValueError, UnicodeDecodeError)
+
+
+def _read(path: Path) -> tuple[dict, dict]:
+    """Header and arrays of the checkpoint at ``path`` (every array read, so damage shows here)."""
+    with open(path, "rb") as fh, np.load(fh) as data:  # our own handle: closed even when np.load fails
+        header = json.loads(bytes(data["__header__"]).decode())
+        state = {k[2:]: data[k] for k in data.files if k.startswith("a_")}
+    if not isinstance(header, dict) or "step" not in header or "meta" not in header:
+        raise ValueError("header without step/meta")
+    return header, state
