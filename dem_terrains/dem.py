@@ -11,6 +11,11 @@ cases (for ``xllcenter`` it subtracts half a cell), so no special handling is ne
 this behaviour. The values are read as float64 (``AAIGRID_DATATYPE=Float64``) so that decimals in the file
 are not rounded to float32.
 
+Coordinates must be metres: a raster in a geographic CRS (degrees, e.g. EPSG:4326) is refused with a
+hint to reproject it. A raster without a CRS takes the one of a ``.prj`` file beside it (same stem), as
+GIS programs do for ASCII grids; :func:`dem_terrains.release.rasterize_polygons` also gives a terrain
+without CRS the ``.prj`` CRS of its release polygons.
+
 Non-square pixels are resampled to square cells when ``resample_to_m`` is given (bilinear,
 ``rasterio.warp.reproject``); otherwise they are an error, as are rotated or sheared transforms.
 """
@@ -32,6 +37,7 @@ from dem_terrains._validate import as_positive
 from dem_terrains.raster import grid_from_raster, lower_left_node_xy, raster_to_nodes
 from dem_terrains.sampler import BicubicSampler
 from dem_terrains.terrain import ELEVATION, Terrain
+from dem_terrains.vector import check_metric_crs, sidecar_crs
 from runout.errors import InputError
 
 #: Relative tolerance on |a| == |e| for square pixels.
@@ -64,12 +70,16 @@ def read_dem(path: str | os.PathLike, *, resample_to_m: float | None = None) -> 
     Raises
     ------
     InputError
-        Missing or unreadable file, rotated/sheared or not north-up transform, non-square pixels without
+        Missing or unreadable file, a geographic CRS (degrees), rotated/sheared or not north-up
+        transform, non-square pixels without
         ``resample_to_m``, fewer than 2 x 2 pixels, or no valid pixel.
     """
     path = Path(path)
     cell = None if resample_to_m is None else as_positive("read_dem", "resample_to_m", resample_to_m)
     data, transform, crs, nodata = _read_band(path)
+    if crs is None:
+        crs = sidecar_crs(path)
+    check_metric_crs(crs, f"DEM {path}")
     _check_north_up(path, transform)
     missing = ~np.isfinite(data)
     if nodata is not None and np.isfinite(nodata):

@@ -33,7 +33,7 @@ from rasterio.features import rasterize
 from dem_terrains._validate import as_finite, as_non_negative, as_positive
 from dem_terrains.raster import raster_to_nodes
 from dem_terrains.surface import STATUS_OK
-from dem_terrains.vector import crs_match, read_polygons
+from dem_terrains.vector import check_metric_crs, crs_match, read_polygons
 from runout.errors import InputError
 
 RELEASE_DEPTH = "snow__release_depth"
@@ -166,6 +166,9 @@ def rasterize_polygons(terrain, path: str | os.PathLike, field_name: str, attrib
     features, crs = read_polygons(path)
     if not features:
         raise InputError(f"polygon file {path} contains no polygon")
+    if crs is not None and terrain.crs is None:  # a DEM without CRS takes the release's .prj (avaKot)
+        check_metric_crs(crs, f"polygon file {path}")
+        terrain.assign_crs(crs)
     if not crs_match(crs, terrain.crs):
         raise InputError(f"polygon file {path}: CRS {crs.to_string()!r} differs from the CRS "
                          f"{terrain.crs.to_string()!r} of terrain {terrain.name!r}; reproject one of them")

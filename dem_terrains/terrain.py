@@ -112,6 +112,18 @@ class Terrain:
         """rasterio CRS, or None."""
         return self._crs
 
+    def assign_crs(self, crs) -> None:
+        """Give a terrain without a CRS the CRS ``crs`` (e.g. of a ``.prj`` beside its inputs).
+
+        Raises
+        ------
+        ValueError
+            If the terrain already has a CRS (a CRS is never replaced silently).
+        """
+        if self._crs is not None:
+            raise ValueError(f"terrain {self._name!r} already has the CRS {self._crs.to_string()!r}")
+        self._crs = crs
+
     @property
     def nodata_mask(self) -> np.ndarray:
         """Read-only bool array at nodes, True at nodata."""
@@ -171,11 +183,14 @@ class Terrain:
         return nodes_to_raster(arr, self.shape)
 
     def write_geotiff(self, values, path: str | os.PathLike, *, nodata: float = -9999.0,
-                      dtype: str = "float32") -> Path:
+                      dtype: str = "float32", description: str | None = None,
+                      units: str | None = None) -> Path:
         """Write node values as a single-band GeoTIFF that overlays the terrain's DEM exactly.
 
         Rows are flipped back to north-up; the file has the terrain's transform and CRS. Cells that are
-        nodata in the terrain or NaN in ``values`` get ``nodata``. The file is written atomically.
+        nodata in the terrain or NaN in ``values`` get ``nodata``. The band carries a description (what
+        it holds) and its units (GDAL band unit type, shown by ``gdalinfo`` and GIS programs). The file
+        is written atomically.
 
         Parameters
         ----------
@@ -187,6 +202,11 @@ class Terrain:
             Nodata value, representable in ``dtype``.
         dtype : str
             Output data type (``"float32"``, ``"float64"``, ``"int16"``, ``"uint8"``, ...).
+        description : str, optional
+            Band description; default the field name when ``values`` names a field, else the file stem.
+        units : str, optional
+            Band units (e.g. ``"m"``, ``"m/s"``, ``"kPa"``, ``"1"``); default the field's units when
+            ``values`` names a field with units.
 
         Returns
         -------
@@ -194,6 +214,10 @@ class Terrain:
             ``path``.
         """
         raster = self.to_raster(values)
+        if isinstance(values, str):  # a field name (checked by to_raster)
+            description = values if description is None else description
+            if units is None:
+                units = self._grid.field_units(values, at="node") or None
         out_dtype = _raster_dtype(dtype)
         nodata_value = _check_nodata(nodata, out_dtype)
         missing = np.isnan(raster)
@@ -206,6 +230,9 @@ class Terrain:
                                dtype=out_dtype.name, crs=self._crs, transform=self._transform,
                                nodata=nodata_value) as dst:
                 dst.write(data, 1)
+                dst.set_band_description(1, description if description is not None else path.stem)
+                if units:
+                    dst.set_band_unit(1, units)
         return path
 
 

@@ -139,6 +139,28 @@ def _read_shapefile(path: Path) -> list[PolygonFeature]:
     return features
 
 
+def check_metric_crs(crs: CRS | None, what: str) -> None:
+    """Raise :class:`InputError` when ``crs`` is geographic (degrees would be read as metres).
+
+    ``what`` names the file in the message (e.g. ``"DEM path/to/dem.tif"``).
+    """
+    if crs is not None and crs.is_geographic:
+        name = crs.to_string() or crs.to_wkt()[:60]
+        raise InputError(f"{what}: CRS {name} is geographic (degrees), but coordinates must be metres; reproject "
+                         "it to a projected metric CRS first (e.g. gdalwarp -t_srs EPSG:<UTM zone> -tr 10 10)")
+
+
+def sidecar_crs(path: str | os.PathLike) -> CRS | None:
+    """The CRS of the ``.prj`` file beside ``path`` (same stem), or None when there is none.
+
+    Raises
+    ------
+    InputError
+        If the ``.prj`` file is not WKT.
+    """
+    return _prj_crs(Path(path))
+
+
 def _prj_crs(path: Path) -> CRS | None:
     prj = _sibling(path, ".prj")
     if prj is None:

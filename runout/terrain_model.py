@@ -37,6 +37,8 @@ def write_terrain_products(terrain, release_section, out_dir: Path, figures: boo
 
     out_dir.mkdir(parents=True, exist_ok=True)
     grid = terrain.grid
+    # the release first: a DEM without CRS takes the .prj CRS of release polygons (before any GeoTIFF)
+    release = build_release(terrain, release_section) if release_section is not None else None
     terrain.write_geotiff("topographic__elevation", out_dir / "elevation.tif")
     z = grid.at_node["topographic__elevation"]
     summary = {
@@ -49,9 +51,7 @@ def write_terrain_products(terrain, release_section, out_dir: Path, figures: boo
         "nodata_nodes": int(terrain.nodata_mask.sum()),
         "crs": terrain.crs.to_string() if terrain.crs is not None else None,
     }
-    release = None
     if release_section is not None:
-        release = build_release(terrain, release_section)
         terrain.write_geotiff("snow__release_depth", out_dir / "release_depth.tif")
         info = release_summary(terrain, density_kg_m3=release_section.density_kg_per_m3)
         summary.update({

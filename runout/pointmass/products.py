@@ -72,10 +72,12 @@ def write_rasters(run, out_dir: Path) -> dict:
     reached = np.isfinite(vmax)
     pressure = run.flow_density_kg_per_m3 * vmax ** 2 / 1000.0
     paths = {
-        "max_speed": terrain.write_geotiff(vmax, out_dir / "max_speed.tif"),
-        "max_pressure": terrain.write_geotiff(pressure, out_dir / "max_pressure.tif"),
+        "max_speed": terrain.write_geotiff(vmax, out_dir / "max_speed.tif", description="avalanche__max_speed",
+                                           units="m/s"),
+        "max_pressure": terrain.write_geotiff(pressure, out_dir / "max_pressure.tif",
+                                              description="avalanche__max_pressure", units="kPa"),
         "footprint": terrain.write_geotiff(reached.astype(float), out_dir / "footprint.tif", nodata=255,
-                                           dtype="uint8"),
+                                           dtype="uint8", description="avalanche__footprint", units="1"),
     }
     return {k: str(v) for k, v in paths.items()}
 
