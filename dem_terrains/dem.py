@@ -100,6 +100,24 @@ def read_dem(path: str | os.PathLike, *, resample_to_m: float | None = None) -> 
     return _terrain_from_raster(data, missing, transform, crs, name=path.stem, source=source)
 
 
+def raster_shape(path: str | os.PathLike) -> tuple[int, int, tuple[float, float]]:
+    """``(rows, cols, (xres, yres))`` of a raster from its header (the pixels are not read).
+
+    Raises
+    ------
+    InputError
+        Missing or unreadable file.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"DEM file {path} does not exist or is not a file")
+    try:
+        with rasterio.open(path) as src:
+            return src.height, src.width, (abs(src.transform.a), abs(src.transform.e))
+    except RasterioError as exc:
+        raise InputError(f"DEM file {path} cannot be read as a raster: {exc}") from None
+
+
 def _read_band(path: Path) -> tuple[np.ndarray, Affine, CRS | None, float | None]:
     """Band 1 as float64, transform, CRS (None when absent) and nodata value of a raster file."""
     if not path.is_file():

@@ -289,9 +289,9 @@ class Simulation:
             dt = self.guarded_step(dt)
         except SimulationError as exc:  # say where and what to change (one line for the CLI, exit 3)
             where = ("" if " step " in str(exc)
-                     else f" at step {self.step_count + 1} (t = {self.t:.6g} s, dt = {dt:.3g} s)")
-            raise SimulationError(f"{exc}{where}; try a smaller numerics.dt_max_s or numerics.courant, or a "
-                                  "larger numerics.l0_m") from None
+                     else f"step {self.step_count + 1} (t = {self.t:.6g} s, dt = {dt:.3g} s): ")
+            raise SimulationError(f"{where}{exc}; the keys to change: numerics.dt_max_s or numerics.courant "
+                                  "(smaller), numerics.max_iterations (larger) or numerics.l0_m") from None
         finally:
             numba.set_num_threads(previous)
             self.step_seconds += time.perf_counter() - start

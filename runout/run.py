@@ -20,6 +20,7 @@ from runout import __version__
 from runout.errors import InputError
 from runout.io.atomic import write_text
 from runout.io.outdir import check_writable, claim_output_dir
+from runout.resources import check_scene
 from runout.models import RunOptions, model_output_dir
 from runout.scene.load import Scene
 
@@ -69,11 +70,13 @@ def run_scene(scene: Scene, *, out_dir: str | Path | None = None, resume: bool =
     Raises
     ------
     InputError
-        If the output folder cannot be written or holds another scene's run (see
+        If the scene's memory estimate exceeds the limit (:mod:`runout.resources`), if the output
+        folder cannot be written or holds another scene's run (see
         :func:`runout.io.outdir.claim_output_dir`), or if ``resume`` is asked of a model without
         checkpoints or of a folder that does not exist.
     """
     directory = model_output_dir(out_dir, scene.values["output"]["directory"])
+    check_scene(scene)  # memory estimates first: a scene that cannot fit is refused before anything is written
     created = not directory.exists()
     if resume:
         if scene.model not in RESUMABLE_MODELS:

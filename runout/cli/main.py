@@ -47,6 +47,12 @@ def build_parser() -> argparse.ArgumentParser:
     for module in _command_modules():
         cmd = sub.add_parser(module.NAME, help=module.HELP, description=module.__doc__)
         module.configure(cmd)
+        cmd.add_argument("--memory-limit", type=float, default=None, metavar="GB",
+                         help="refuse scenes whose memory estimate exceeds GB (default: "
+                         "$RUNOUT_MEMORY_LIMIT_GB, else half the physical memory)")
+        cmd.add_argument("--unchecked", action="store_true",
+                         help="accept values outside the plausible ranges of the schema (e.g. a release "
+                         "thicker than 50 m)")
         cmd.set_defaults(_run=module.run)
     return parser
 
@@ -64,6 +70,14 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     from runout.errors import InputError, SimulationError
 
+    limit = getattr(args, "memory_limit", None)
+    if limit is not None and not limit > 0:
+        parser.error(f"--memory-limit {limit:g}: expected a number of GB > 0")
+    # runout.resources and the scene schema read these from the environment (also in Dask workers)
+    settings = {"RUNOUT_MEMORY_LIMIT_GB": repr(limit) if limit is not None else None,
+                "RUNOUT_UNCHECKED": "1" if getattr(args, "unchecked", False) else None}
+    saved = {k: os.environ.get(k) for k, v in settings.items() if v is not None}
+    os.environ.update({k: v for k, v in settings.items() if v is not None})
     try:
         return int(args._run(args) or 0)
     except InputError as exc:
@@ -75,6 +89,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"runout {args.command}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        for key, value in saved.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
 
 
 if __name__ == "__main__":  # pragma: no cover

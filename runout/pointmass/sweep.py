@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from runout.errors import InputError
+from runout.resources import check_members
 from runout.scene.schema import Array, Boolean, Context, Integer, Number, Spec, String, Table, _show
 
 
@@ -162,6 +163,8 @@ def load_sweep(path: str | Path) -> SweepPlan:
     if lhs_keys and values.samples is None:
         raise ctx.error("samples", "missing: sampled parameters (sample = \"lhs\") need samples = N")
     seed = values.seed if values.seed is not None else base.seed
+    members = math.prod(len(vals) for _, vals in grid_keys) * (values.samples if lhs_keys else 1)
+    check_members(members, str(path), "fewer list values or a smaller samples")  # before expanding them
     lhs = latin_hypercube(values.samples, [b for _, b in lhs_keys], seed) if lhs_keys else np.zeros((1, 0))
     overrides = []
     for combo in itertools.product(*[vals for _, vals in grid_keys]):

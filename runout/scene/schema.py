@@ -10,6 +10,7 @@ not).
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,6 +19,8 @@ from typing import Any, Callable
 from runout.errors import InputError
 
 MISSING = object()
+#: environment variable that turns the plausibility ranges off (``--unchecked``)
+UNCHECKED_VARIABLE = "RUNOUT_UNCHECKED"
 
 
 @dataclass
@@ -26,6 +29,8 @@ class Context:
 
     source: str = "<scene>"
     base_dir: Path = field(default_factory=Path.cwd)
+    #: skip the plausibility ranges (``--unchecked`` on the command line sets ``RUNOUT_UNCHECKED=1``)
+    unchecked: bool = field(default_factory=lambda: os.environ.get(UNCHECKED_VARIABLE) == "1")
 
     def error(self, path: str, message: str) -> InputError:
         where = f"key '{path}'" if path else "scene"
@@ -102,14 +107,18 @@ class Number(Spec):
     """A real number (TOML integer or float), optionally bounded.
 
     ``minimum``/``maximum`` are inclusive; ``exclusive_minimum``/``exclusive_maximum`` exclusive.
+    ``plausible = (low, high)`` is the range of physically plausible values (inclusive): a value
+    outside it is possible but more likely a typo (a 1e9 m thick release), so it is refused unless the
+    plausibility checks are off (``--unchecked``, :data:`UNCHECKED_VARIABLE`).
     """
 
     kind = "number"
 
     def __init__(self, doc: str = "", *, minimum: float | None = None, maximum: float | None = None,
                  exclusive_minimum: float | None = None, exclusive_maximum: float | None = None,
-                 **kw: Any):
+                 plausible: tuple[float, float] | None = None, **kw: Any):
         super().__init__(doc, **kw)
+        self.plausible = plausible
         self.minimum = minimum
         self.maximum = maximum
         self.exclusive_minimum = exclusive_minimum
@@ -142,6 +151,10 @@ class Number(Spec):
                or (self.exclusive_maximum is not None and value >= self.exclusive_maximum))
         if bad:
             raise self.fail(original, path, ctx, f"out of range, allowed: {self.describe()}")
+        if self.plausible is not None and not ctx.unchecked and not (
+                self.plausible[0] <= value <= self.plausible[1]):
+            raise self.fail(original, path, ctx, f"outside the plausible range {self.plausible[0]:g} to "
+                            f"{self.plausible[1]:g} (a typo?); run with --unchecked to accept it")
 
     def check(self, value: Any, path: str, ctx: Context) -> float:
         number = self._convert(value, path, ctx)

@@ -74,7 +74,14 @@ def terrain_spec(default_kind: str | None = "parabolic_valley", optional: bool =
 
 
 _THICK = Number("release thickness measured normal to the slope (m)", exclusive_minimum=0)
-_DENSITY = Number("snow density of the release (kg/m^3)", exclusive_minimum=0, default=200.0)
+#: plausible release thickness (m): slab releases are 0.1-5 m thick; 50 m leaves room for deep
+#: accumulations and dense-core tests while refusing typos such as 1e9
+PLAUSIBLE_THICKNESS_M = (1e-3, 50.0)
+#: plausible release density (kg/m^3): from fresh snow (~20-30) to ice (917) and water (1000, which the
+#: MPS verification cases release)
+PLAUSIBLE_DENSITY = (10.0, 1000.0)
+_DENSITY = Number("snow density of the release (kg/m^3)", exclusive_minimum=0, default=200.0,
+                  plausible=PLAUSIBLE_DENSITY)
 
 def _rectangle_order(section: Section, path: str, ctx) -> None:
     for lo, hi in (("xmin_m", "xmax_m"), ("ymin_m", "ymax_m")):
@@ -86,7 +93,7 @@ RELEASE_VARIANTS = {
     "point": Table({
         "x_m": Number("x of the release point (m)"),
         "y_m": Number("y of the release point (m)"),
-        "thickness_m": Number(_THICK.doc, exclusive_minimum=0, default=1.0),
+        "thickness_m": Number(_THICK.doc, exclusive_minimum=0, default=1.0, plausible=PLAUSIBLE_THICKNESS_M),
         "radius_m": Number("radius of a disc release around the point (m); absent: the nearest node",
                            exclusive_minimum=0, optional=True),
         "density_kg_per_m3": _DENSITY,
@@ -94,14 +101,14 @@ RELEASE_VARIANTS = {
     "rectangle": Table({
         "xmin_m": Number("lower x (m)"), "xmax_m": Number("upper x (m)"),
         "ymin_m": Number("lower y (m)"), "ymax_m": Number("upper y (m)"),
-        "thickness_m": Number(_THICK.doc, exclusive_minimum=0, default=1.0),
+        "thickness_m": Number(_THICK.doc, exclusive_minimum=0, default=1.0, plausible=PLAUSIBLE_THICKNESS_M),
         "density_kg_per_m3": _DENSITY,
     }, "an axis-aligned rectangle", checks=(_rectangle_order,)),
     "polygons": Table({
         "path": FilePath("release polygons (shapefile .shp or GeoJSON)",
                          suffixes=(".shp", ".geojson", ".json")),
         "thickness_m": Number("thickness for every polygon, overriding the attribute (m)",
-                              exclusive_minimum=0, optional=True),
+                              exclusive_minimum=0, optional=True, plausible=PLAUSIBLE_THICKNESS_M),
         "attribute": String("attribute holding each polygon's thickness", default="thickness"),
         "density_kg_per_m3": _DENSITY,
     }, "polygons from a shapefile or GeoJSON (AvaFrame Inputs/REL/*.shp work as they are)"),

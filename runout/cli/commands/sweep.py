@@ -12,6 +12,9 @@ NAME = "sweep"
 HELP = "run a parameter sweep (ensemble) of a point-mass scene"
 ORDER = 15
 
+#: seconds to wait for a Dask scheduler before giving up with one line
+SCHEDULER_TIMEOUT_S = 5
+
 
 def configure(parser) -> None:
     parser.add_argument("sweep", help="sweep file (TOML)")
@@ -41,7 +44,11 @@ def _client(args):
         cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
                                dashboard_address=None)
         return Client(cluster), cluster
-    return Client(args.scheduler, timeout="30s"), None
+    try:
+        return Client(args.scheduler, timeout=f"{SCHEDULER_TIMEOUT_S}s"), None
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InputError(f"--scheduler {args.scheduler}: no Dask scheduler answered within {SCHEDULER_TIMEOUT_S} s "
+                         f"({type(exc).__name__}); start one (dask scheduler) or leave out --scheduler") from None
 
 
 def run(args) -> int:
@@ -49,10 +56,12 @@ def run(args) -> int:
 
     from runout.pointmass.sweep import load_sweep, run_sweep
 
+    from runout.io.outdir import check_writable
+
     plan = load_sweep(args.sweep)
+    out = check_writable(Path(args.out) if args.out else Path(plan.values.output.directory))
     client, cluster = _client(args)
     try:
-        out = Path(args.out) if args.out else Path(plan.values.output.directory)
         summary = run_sweep(plan, out, client=client)
     finally:
         if client is not None:

@@ -22,6 +22,7 @@ def run(args) -> int:
     from runout.errors import InputError
     from runout.io.outdir import check_writable
     from runout.models import model_output_dir
+    from runout.resources import check_terrain
     from runout.run import print_summary, write_json
     from runout.scene.load import load_scene
     from runout.scene.terrain import build_terrain
@@ -30,6 +31,7 @@ def run(args) -> int:
     scene = load_scene(args.scene, default=DEFAULT_SCENE)
     if "terrain" not in scene.values or scene.values["terrain"] is None:
         raise InputError(f"{scene.source}: this scene has no [terrain] section")
+    check_terrain(scene.terrain, scene.source)
     out = check_writable(model_output_dir(args.out, scene.output.directory))
     terrain = build_terrain(scene.terrain)
     summary = write_terrain_products(terrain, scene.values.get("release"), out, scene.output.figures)
