@@ -37,19 +37,26 @@ from dem_terrains.vector import check_metric_crs, crs_match, read_polygons
 from runout.errors import InputError
 
 RELEASE_DEPTH = "snow__release_depth"
+#: share of each node's cell that the release covers (-, 0 to 1); the release area is its sum times dx²
+RELEASE_COVER = "snow__release_cover"
+#: cells covered by less than this share are not released (rounding of edges that lie on nodes)
+COVER_TOLERANCE = 1e-9
 ERODIBLE_DEPTH = "snow__erodible_depth"
 
 
 # -- writing fields -----------------------------------------------------------------------------------
-def _field(terrain, name: str) -> np.ndarray:
+def _field(terrain, name: str, units: str = "m") -> np.ndarray:
     grid = terrain.grid
     if name not in grid.at_node:
-        grid.add_zeros(name, at="node", units="m")
+        grid.add_zeros(name, at="node", units=units)
     return grid.at_node[name]
 
 
-def _set(terrain, name: str, covered: np.ndarray, values, what: str) -> np.ndarray:
-    """Set ``values`` at the valid ``covered`` nodes of field ``name``; raise if none is covered."""
+def _set(terrain, name: str, covered: np.ndarray, values, what: str, cover=None) -> np.ndarray:
+    """Set ``values`` at the valid ``covered`` nodes of field ``name``; raise if none is covered.
+
+    For the release depth, :data:`RELEASE_COVER` gets ``cover`` (default 1: whole cells) at those nodes.
+    """
     covered = covered & ~terrain.nodata_mask
     if not covered.any():
         x, y = terrain.node_xy()
@@ -57,6 +64,9 @@ def _set(terrain, name: str, covered: np.ndarray, values, what: str) -> np.ndarr
                          f"{x.max():g} m, y {y.min():g}..{y.max():g} m, spacing {terrain.cell_size_m:g} m)")
     field = _field(terrain, name)
     field[covered] = values[covered] if np.ndim(values) else values
+    if name == RELEASE_DEPTH:
+        share = _field(terrain, RELEASE_COVER, units="-")
+        share[covered] = cover[covered] if cover is not None else 1.0
     return field
 
 
@@ -106,7 +116,16 @@ def release_point(terrain, x_m: float, y_m: float, thickness_m: float, radius_m:
 
 def release_rectangle(terrain, xmin_m: float, xmax_m: float, ymin_m: float, ymax_m: float,
                       thickness_m: float, *, field: str = RELEASE_DEPTH) -> np.ndarray:
-    """Release at the nodes with ``xmin <= x <= xmax`` and ``ymin <= y <= ymax``.
+    r"""Release over the rectangle ``[xmin, xmax] x [ymin, ymax]``, by the share of each node's cell it covers.
+
+    A node stands for the cell of one spacing ``dx`` around it. Each node gets the thickness times the
+    covered fraction of its cell, :math:`f = f_x f_y` with
+    :math:`f_x = \mathrm{clip}(\min(x + dx/2, x_{max}) - \max(x - dx/2, x_{min}), 0, dx) / dx`, and
+    ``snow__release_cover`` holds ``f``. So the released area :math:`\sum f\,dx^2` and the volume are
+    the rectangle's exactly (within the grid) and the centroid is its centre: a 40 m x 40 m rectangle
+    with edges on the nodes of a 10 m grid covers 1600 m² (3 x 3 whole cells, 12 half cells on the
+    edges, 4 quarter cells at the corners), where counting every node inside with a whole cell gave
+    5 x 5 cells, 2500 m².
 
     Parameters
     ----------
@@ -133,8 +152,16 @@ def release_rectangle(terrain, xmin_m: float, xmax_m: float, ymin_m: float, ymax
         raise InputError(f"{owner}: ymin_m={ymin_m!r} must be < ymax_m={ymax_m!r}")
     h = as_non_negative(owner, "thickness_m", thickness_m)
     x, y = terrain.node_xy()
-    covered = (x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)
-    return _set(terrain, field, covered, h, f"{owner} x {x0:g}..{x1:g} m, y {y0:g}..{y1:g} m")
+    dx = terrain.cell_size_m
+    cover = _covered_share(x, x0, x1, dx) * _covered_share(y, y0, y1, dx)
+    covered = cover > COVER_TOLERANCE
+    return _set(terrain, field, covered, h * cover, f"{owner} x {x0:g}..{x1:g} m, y {y0:g}..{y1:g} m",
+                cover=cover)
+
+
+def _covered_share(u: np.ndarray, lo: float, hi: float, dx: float) -> np.ndarray:
+    """Share of each cell ``[u - dx/2, u + dx/2]`` inside ``[lo, hi]`` (0 to 1)."""
+    return np.clip(np.minimum(u + 0.5 * dx, hi) - np.maximum(u - 0.5 * dx, lo), 0.0, dx) / dx
 
 
 def rasterize_polygons(terrain, path: str | os.PathLike, field_name: str, attribute: str = "thickness",
@@ -230,7 +257,8 @@ class ReleaseSummary(NamedTuple):
     node_count : int
         Number of released nodes (thickness > 0).
     area_m2 : float
-        Horizontal (projected) area, ``node_count dx²``.
+        Horizontal (projected) area: ``Σ cover dx²`` of the covered cell shares
+        (``snow__release_cover``), ``node_count dx²`` for fields without them.
     volume_m3 : float
         ``Σ h dx² / cos θ`` (h slope-normal).
     mass_kg : float
@@ -254,7 +282,7 @@ class ReleaseSummary(NamedTuple):
 
 
 def release_summary(terrain, field: str = RELEASE_DEPTH, density_kg_m3: float = 200.0) -> ReleaseSummary:
-    """Area, volume, mass and centroid of the release in node field ``field``.
+    r"""Area, volume, mass and centroid of the release in node field ``field``.
 
     cos θ comes from the terrain's surface evaluator at the nodes (the exact formula for analytic
     terrains, the bicubic sampler for DEMs); at nodes where the evaluator reports nodata it falls back to
@@ -267,7 +295,11 @@ def release_summary(terrain, field: str = RELEASE_DEPTH, density_kg_m3: float = 
     >>> _ = release_rectangle(t, 20, 40, -10, 10, thickness_m=1.0)
     >>> s = release_summary(t)
     >>> s.node_count, s.area_m2, round(s.volume_m3, 6)
-    (9, 900.0, 1272.792206)
+    (9, 400.0, 565.685425)
+
+    The area is :math:`\sum c\,dx^2` with ``c`` the cell share of ``snow__release_cover`` when the
+    field is ``snow__release_depth`` (a 20 m x 20 m rectangle on nodes: 400 m² from 9 nodes), else the
+    number of released nodes times :math:`dx^2`.
     """
     rho = as_positive("release_summary", "density_kg_m3", density_kg_m3)
     h = terrain.node_values(field)
@@ -281,8 +313,11 @@ def release_summary(terrain, field: str = RELEASE_DEPTH, density_kg_m3: float = 
     dx2 = terrain.cell_size_m ** 2
     vol = h[nodes] * dx2 * inv_cos
     volume = float(vol.sum())
+    at_node = terrain.grid.at_node
+    cover = at_node[RELEASE_COVER] if field == RELEASE_DEPTH and RELEASE_COVER in at_node else None
+    area = float(cover[nodes].sum() * dx2) if cover is not None else float(nodes.size * dx2)
     return ReleaseSummary(
-        node_count=int(nodes.size), area_m2=float(nodes.size * dx2), volume_m3=volume, mass_kg=rho * volume,
+        node_count=int(nodes.size), area_m2=area, volume_m3=volume, mass_kg=rho * volume,
         density_kg_m3=rho, centroid_x_m=float(np.dot(vol, x[nodes]) / volume),
         centroid_y_m=float(np.dot(vol, y[nodes]) / volume), max_thickness_m=float(h[nodes].max()))
 

@@ -1,9 +1,23 @@
-"""A minimal progress bar on standard error, shown only when it is a terminal."""
+"""Progress bars on standard error (tqdm), shown only when it is a terminal.
+
+:class:`Progress` is the one interface the models and commands use (``with Progress(total, label) as bar:
+bar.update(done)``); it draws with `tqdm <https://tqdm.github.io>`_ so that rates, elapsed and remaining
+time, terminal width and redraw throttling are those of a well-kept library rather than our own.
+:func:`status` prints a one-line note (e.g. "compiling kernels") on a terminal only.
+"""
 
 from __future__ import annotations
 
 import sys
-import time
+
+from tqdm import tqdm
+
+#: how the bar reads: label, percentage, bar, done/total, elapsed<remaining
+BAR_FORMAT = "{desc} {percentage:5.1f}%|{bar}| {n:.4g}/{total:.4g} [{elapsed}<{remaining}]"
+
+
+def _is_terminal(stream) -> bool:
+    return hasattr(stream, "isatty") and stream.isatty()
 
 
 class Progress:
@@ -17,50 +31,51 @@ class Progress:
         Text before the bar.
     enabled : bool
         Allow drawing; drawing also requires standard error to be a terminal.
+    stream : file, optional
+        Where to draw (default standard error).
 
     Examples
     --------
     >>> with Progress(10, "steps", enabled=False) as bar:
     ...     for _ in range(10):
     ...         bar.advance(1)
+    >>> bar.done
+    10.0
     """
 
     def __init__(self, total: float, label: str = "", *, enabled: bool = True, stream=None):
         self.total = float(total) if total else 1.0
         self.label = label
         self.stream = stream if stream is not None else sys.stderr
-        self.enabled = enabled and hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.enabled = bool(enabled) and _is_terminal(self.stream)
         self.done = 0.0
-        self._last = 0.0
-        self._start = time.perf_counter()
+        self._bar = (tqdm(total=self.total, desc=label, file=self.stream, bar_format=BAR_FORMAT, leave=True,
+                          mininterval=0.2, dynamic_ncols=True) if self.enabled else None)
 
     def __enter__(self) -> "Progress":
         return self
 
     def __exit__(self, *exc) -> None:
-        if self.enabled:
-            self._draw(force=True)
-            self.stream.write("\n")
-            self.stream.flush()
+        self.close()
+
+    def close(self) -> None:
+        """Draw the final state and end the line (idempotent)."""
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
 
     def advance(self, amount: float = 1.0) -> None:
         self.update(self.done + amount)
 
     def update(self, done: float) -> None:
         self.done = min(float(done), self.total)
-        if self.enabled:
-            self._draw()
+        if self._bar is not None:
+            self._bar.update(self.done - self._bar.n)
 
-    def _draw(self, force: bool = False) -> None:
-        now = time.perf_counter()
-        if not force and now - self._last < 0.2:
-            return
-        self._last = now
-        frac = self.done / self.total
-        width = 30
-        filled = int(round(frac * width))
-        elapsed = now - self._start
-        eta = elapsed * (1 - frac) / frac if frac > 0 else float("nan")
-        self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (width - filled)}] "
-                          f"{100 * frac:5.1f}%  {elapsed:6.1f}s  eta {eta:6.1f}s")
-        self.stream.flush()
+
+def status(message: str, *, stream=None) -> None:
+    """Print ``message`` on its own line of standard error when it is a terminal (else nothing)."""
+    stream = stream if stream is not None else sys.stderr
+    if _is_terminal(stream):
+        stream.write(message + "\n")
+        stream.flush()

@@ -27,11 +27,17 @@ def _save(fig: Figure, path: Path) -> Path:
 
 def plot_series(path: Path, table: np.ndarray, columns, title: str) -> Path:
     """Runout (station from the start) and speed against time, both models, and their differences."""
+    return _save(series_figure(table, columns, title), path)
+
+
+def series_figure(table: np.ndarray, columns, title: str) -> Figure:
+    """The figure of :func:`plot_series`: four panels sharing the time axis, one unit on each axis
+    (distance and its difference in m, speed and its difference in m/s)."""
     c = {name: table[:, i] for i, name in enumerate(columns)}
     t = c["t_s"]
-    fig = Figure(figsize=(9.0, 8.0), dpi=120, layout="constrained")
+    fig = Figure(figsize=(9.0, 10.0), dpi=120, layout="constrained")
     FigureCanvasAgg(fig)
-    ax1, ax2, ax3 = fig.subplots(3, 1, sharex=True)
+    ax1, ax2, ax3, ax4 = fig.subplots(4, 1, sharex=True, height_ratios=(3, 3, 2, 2))
     ax1.plot(t, c["pm_runout_m"], color=PM_COLOUR, linewidth=2, label="point mass")
     ax1.plot(t, c["pm_front_station_m"] - c["pm_station_m"][0], color=PM_COLOUR, linestyle="--",
              label="point mass + initial MPS front offset")
@@ -46,16 +52,18 @@ def plot_series(path: Path, table: np.ndarray, columns, title: str) -> Path:
     ax2.plot(t, c["mps_max_speed_mps"], color=MPS_COLOUR, linestyle=":", label="MPS max particle speed")
     ax2.set_ylabel("speed (m/s)")
     ax2.legend(fontsize=8)
-    ax3.plot(t, c["diff_runout_m"], color="k", label="runout: point mass - MPS centroid (m)")
-    ax3.plot(t, c["diff_front_m"], color="k", linestyle="--", label="front: point mass block - MPS (m)")
-    ax3.plot(t, c["diff_speed_mps"], color="#808080", label="speed: point mass - MPS centroid (m/s)")
-    ax3.axhline(0.0, color="k", linewidth=0.5)
-    ax3.set_ylabel("difference")
-    ax3.set_xlabel("time (s)")
-    ax3.legend(fontsize=8)
-    for ax in (ax1, ax2, ax3):
+    ax3.plot(t, c["diff_runout_m"], color="k", label="runout: point mass - MPS centroid")
+    ax3.plot(t, c["diff_front_m"], color="k", linestyle="--", label="front: point mass block - MPS")
+    ax3.set_ylabel("distance difference (m)")
+    ax4.plot(t, c["diff_speed_mps"], color="#808080", label="speed: point mass - MPS centroid")
+    ax4.set_ylabel("speed difference (m/s)")
+    ax4.set_xlabel("time (s)")
+    for ax in (ax3, ax4):
+        ax.axhline(0.0, color="k", linewidth=0.5)
+        ax.legend(fontsize=8)
+    for ax in (ax1, ax2, ax3, ax4):
         ax.grid(True, alpha=0.3)
-    return _save(fig, path)
+    return fig
 
 
 def plot_terrain_overlay(path: Path, terrain, setup, snapshots, main: np.ndarray, title: str) -> Path:

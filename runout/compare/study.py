@@ -36,6 +36,7 @@ import numpy as np
 
 from runout.errors import InputError
 from runout.pointmass import layout as L
+from runout.progress import Progress
 
 COLUMNS = ("t_s", "pm_station_m", "pm_speed_mps", "pm_runout_m", "pm_front_station_m",
            "mps_centroid_station_m", "mps_front_station_m", "mps_centroid_speed_mps", "mps_max_speed_mps",
@@ -158,16 +159,18 @@ def run_compare(scene, out_dir, *, progress: bool = False) -> dict:
     sample()
     next_t = interval
     steps = 0
-    while sim.t < t_end * (1 - 1e-12):
-        sim.step(t_end)
-        setup.after_step(sim)
-        steps += 1
-        if sim.n_fluid == 0:
-            break
-        if sim.t >= next_t - 1e-9 * interval or sim.t >= t_end * (1 - 1e-12):
-            sample()
-            while next_t <= sim.t + 1e-9 * interval:
-                next_t += interval
+    with Progress(t_end, "compare: MPS", enabled=progress) as bar:
+        while sim.t < t_end * (1 - 1e-12):
+            sim.step(t_end)
+            setup.after_step(sim)
+            steps += 1
+            bar.update(sim.t)
+            if sim.n_fluid == 0:
+                break
+            if sim.t >= next_t - 1e-9 * interval or sim.t >= t_end * (1 - 1e-12):
+                sample()
+                while next_t <= sim.t + 1e-9 * interval:
+                    next_t += interval
     mps_wall = time.perf_counter() - t1
     if not samples:
         raise InputError(f"{scene.source}: the MPS run has no fluid particles to compare")

@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from runout.errors import InputError
+from runout.progress import Progress
 from runout.resources import check_members
 from runout.scene.schema import Array, Boolean, Context, Integer, Number, Spec, String, Table, _show
 
@@ -176,15 +177,17 @@ def load_sweep(path: str | Path) -> SweepPlan:
     return SweepPlan(source=str(path), values=values, base=base, overrides=overrides, columns=columns)
 
 
-def member_scenes(plan: SweepPlan) -> list:
+def member_scenes(plan: SweepPlan, progress: bool = False) -> list:
     """Validated variant scenes (a bad key or value names the member and the key)."""
     scenes = []
-    for m, over in enumerate(plan.overrides):
-        try:
-            scenes.append(plan.base.with_values(over))
-        except InputError as exc:
-            raise InputError(f"{plan.source}: member {m} ({', '.join(f'{k}={v!r}' for k, v in over.items())}): "
-                             f"{exc}") from None
+    with Progress(plan.size, "sweep: validating members", enabled=progress) as bar:
+        for m, over in enumerate(plan.overrides):
+            try:
+                scenes.append(plan.base.with_values(over))
+            except InputError as exc:
+                raise InputError(f"{plan.source}: member {m} ({', '.join(f'{k}={v!r}' for k, v in over.items())}): "
+                                 f"{exc}") from None
+            bar.advance()
     return scenes
 
 
@@ -235,7 +238,7 @@ def run_sweep(plan: SweepPlan, out_dir: Path | None = None, *, client=None, prog
     out_dir = Path(out_dir if out_dir is not None else plan.values.output.directory)
     out_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    members = build_members(plan.base, member_scenes(plan), what=plan.source)
+    members = build_members(plan.base, member_scenes(plan, progress), what=plan.source)
     t1 = time.perf_counter()
     results = run_members(members, chunk_members=plan.values.chunk_members if client is not None else None,
                           client=client)

@@ -195,7 +195,27 @@ def test_release_point_rectangle_and_nodata(flat):
     field = release_point(flat, 500.0, 250.0, 1.0, radius_m=20.0)
     assert np.count_nonzero(field == 1.0) == 49  # nodes within 20 m on a 5 m grid (Gauss circle N(4) = 49)
     field = release_rectangle(flat, 700.0, 720.0, 10.0, 30.0, 0.5)
-    assert np.count_nonzero(field == 0.5) == 25
+    # 5 x 5 nodes on the 20 m x 20 m rectangle's edges and inside, by the share of their 5 m cells:
+    # 3 x 3 whole, 12 half and 4 quarter cells = 16 cells = 400 m^2, the rectangle's area
+    here = x >= 690.0   # away from the point releases above
+    assert np.count_nonzero(field[here]) == 25 and np.count_nonzero(field[here] == 0.5) == 9
+    assert np.count_nonzero(field[here] == 0.25) == 12 and np.count_nonzero(field[here] == 0.125) == 4
+    cover = flat.grid.at_node["snow__release_cover"]
+    assert cover[here].sum() * flat.cell_size_m ** 2 == pytest.approx(400.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("x0, x1, area, cx", [(20.0, 60.0, 1600.0, 40.0), (22.0, 58.0, 36.0 * 40.0, 40.0),
+                                              (20.0, 23.0, 120.0, 20.0)])   # the last one: one node wide
+def test_a_rectangle_covers_its_own_area_and_centre(x0, x1, area, cx):
+    """A 40 m x 40 m rectangle on a 10 m grid covers 1600 m^2 (counting the nodes on both edges gave
+    2500 m^2); rectangles off the nodes and narrower than a cell too; the centroid is the rectangle's centre
+    (to within the nodes: a rectangle inside one node's cell releases at that node)."""
+    terrain = Terrain.from_analytic(InclinedPlane(length_m=200, width_m=200, slope_deg=30, spacing_m=10.0))
+    release_rectangle(terrain, x0, x1, -20.0, 20.0, 1.0)
+    s = release_summary(terrain)
+    assert s.area_m2 == pytest.approx(area, rel=1e-12)
+    assert s.volume_m3 == pytest.approx(area / math.cos(math.radians(30.0)), rel=1e-12)
+    assert (s.centroid_x_m, s.centroid_y_m) == pytest.approx((cx, 0.0), abs=1e-9)
 
 
 def test_nodata_nodes_are_never_released(tmp_path, write_tif):
@@ -212,7 +232,7 @@ def test_summary_accounts_for_slope_normal_thickness():
     terrain = Terrain.from_analytic(InclinedPlane(length_m=500, width_m=200, slope_deg=35, spacing_m=DX))
     release_rectangle(terrain, 100.0, 200.0, -50.0, 50.0, 1.2)
     s = release_summary(terrain, density_kg_m3=250.0)
-    assert s.node_count == 21 * 21 and s.area_m2 == pytest.approx(21 * 21 * DX**2)
+    assert s.node_count == 21 * 21 and s.area_m2 == pytest.approx(100.0 * 100.0)
     assert s.volume_m3 == pytest.approx(s.area_m2 * 1.2 / math.cos(math.radians(35.0)), rel=1e-12)
     assert s.mass_kg == pytest.approx(250.0 * s.volume_m3)
     assert (s.centroid_x_m, s.centroid_y_m) == pytest.approx((150.0, 0.0), abs=1e-9)

@@ -1,4 +1,4 @@
-"""``runout simulate`` (no argument: the paper's valley with spreading) and its products."""
+"""``runout simulate`` (no argument: the paper's valley with its run-out zone and spreading) and its products."""
 
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ def test_default_simulate_writes_every_product(products):
     summary = json.loads((products / "summary.json").read_text())
     for key in SUMMARY_KEYS:
         assert key in summary
-    assert summary["scene"]["model"] == "pointmass" and summary["scene_source"] == "embedded:valley"
+    assert summary["scene"]["model"] == "pointmass" and summary["scene_source"] == "embedded:valley_runout"
     assert summary["active_effects"] == summary["kernel_effects"]
     assert len(summary["final_position_m"]) == 3
     assert (products / "figure.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -55,7 +55,7 @@ def test_path_table_and_geojson(products):
     main_feature = geo["features"][0]
     assert main_feature["properties"]["role"] == "main"
     assert len(main_feature["geometry"]["coordinates"]) == int((ids == 0).sum())
-    assert main_feature["properties"]["end_reason"] == "left_grid"
+    assert main_feature["properties"]["end_reason"] == "stopped"      # the default shows a complete runout
     summary = json.loads((products / "summary.json").read_text())
     last_main = [r for r in rows if r[1] == "0"][-1]
     assert float(last_main[header.index("s_horizontal_m")]) == pytest.approx(summary["runout_length_m"])
@@ -64,7 +64,7 @@ def test_path_table_and_geojson(products):
 def test_geotiffs_overlay_the_terrain_grid(products):
     from dem_terrains import ParabolicValley, Terrain
 
-    terrain = Terrain.from_analytic(ParabolicValley())
+    terrain = Terrain.from_analytic(ParabolicValley(runout_length_m=300.0))
     summary = json.loads((products / "summary.json").read_text())
     with rasterio.open(products / "max_speed.tif") as src:
         speed = src.read(1, masked=True)
@@ -82,6 +82,7 @@ def test_geotiffs_overlay_the_terrain_grid(products):
                                rtol=1e-5)
     assert float(speed.max()) == pytest.approx(summary["max_speed_any_point_mps"], rel=1e-3)
     assert float(pressure.max()) == pytest.approx(summary["max_pressure_kpa"], rel=1e-5)
-    # the path runs down the thalweg (row of y = 150 m): every node on it from the release to the outlet
+    # the path runs down the thalweg (row of y = 150 m): every node on it from the release to the stop
     row = 31 - 1 - 15
-    assert footprint[row, 4:].all()
+    stop_col = int((40.0 + summary["runout_length_m"]) // 10.0)
+    assert footprint[row, 4:stop_col].all() and not footprint[row, stop_col + 2:].any()

@@ -57,5 +57,5 @@ def test_terrain_job_writes_geotiffs_and_figure(tmp_path):
         assert (out / name).is_file(), name
     summary = json.loads((out / "terrain_summary.json").read_text())
     assert summary["shape_rows_cols"] == [31, 51]
-    # 40 m x 40 m rectangle on a 10 m grid: nodes 20..60 x 130..170 -> 5 x 5 nodes of 100 m^2
-    assert summary["release_area_m2"] == pytest.approx(2500.0)
+    # 40 m x 40 m rectangle on a 10 m grid: nodes 20..60 x 130..170 by the share of their cells, 1600 m^2
+    assert summary["release_area_m2"] == pytest.approx(1600.0)

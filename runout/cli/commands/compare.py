@@ -20,6 +20,7 @@ def configure(parser) -> None:
     parser.add_argument("--out", default=None, help="output directory (default: the scene's output.directory)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a scene value, e.g. --set mps.numerics.l0_m=0.5 (TOML value)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def run(args) -> int:
@@ -34,7 +35,7 @@ def run(args) -> int:
                          "(model = \"compare\"); use 'runout simulate' for the others")
     if args.set:
         scene = scene.with_values(parse_overrides(args.set))
-    summary, out_dir = run_scene(scene, out_dir=args.out, progress=False)
+    summary, out_dir = run_scene(scene, out_dir=args.out, progress=not args.no_progress)
     pm, mps, diff = summary["pointmass"], summary["mps"], summary["differences"]
     lines = [
         ("point mass", f"runout {pm['runout_length_m']:.2f} m, max speed {pm['max_speed_mps']:.2f} m/s, "

@@ -1,7 +1,8 @@
 """Run a scene (a TOML file or an embedded scene name) and write its products.
 
-Without SCENE the embedded default scene runs: the paper's parabolic valley with the point-mass model
-and lateral spreading. Products go to ./runout-output/ unless --out or the scene's [output] says
+Without SCENE the embedded default scene runs: the paper's parabolic valley extended by a 300 m level
+run-out zone (valley_runout), with the point-mass model and lateral spreading, so that the avalanche
+stops inside the grid (the paper's valley alone, "valley", ends at the grid edge: left_grid). Products go to ./runout-output/ unless --out or the scene's [output] says
 otherwise. A run owns its folder: a folder holding another scene's run is refused unless --overwrite
 (which clears it first); an earlier run of the same scene there is replaced. `--resume DIR` continues
 the unfinished run in DIR with the scene saved there (DIR/scene.toml) unless SCENE is given.
@@ -13,7 +14,7 @@ NAME = "simulate"
 HELP = "run a scene and write its products (the main job)"
 ORDER = 10
 
-DEFAULT_SCENE = "valley"
+DEFAULT_SCENE = "valley_runout"
 
 
 def configure(parser) -> None:

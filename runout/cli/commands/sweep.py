@@ -62,7 +62,7 @@ def run(args) -> int:
     out = check_writable(Path(args.out) if args.out else Path(plan.values.output.directory))
     client, cluster = _client(args)
     try:
-        summary = run_sweep(plan, out, client=client)
+        summary = run_sweep(plan, out, client=client, progress=True)
     finally:
         if client is not None:
             client.close()
