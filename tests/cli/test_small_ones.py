@@ -31,3 +31,15 @@ def test_compare_figure_has_one_unit_per_axis():
                 assert units == {"m/s"}, (ax.get_ylabel(), label)
             elif not label.startswith("_"):
                 assert units == {"m"} or "speed" in label, (ax.get_ylabel(), label)
+
+
+def test_glide_runs_the_papers_six_runs_by_default_and_the_variants_on_request():
+    import argparse
+
+    from runout.cli.commands import glide
+
+    parser = argparse.ArgumentParser()
+    glide.configure(parser)
+    default = glide._options(parser.parse_args([]))
+    assert default.sensitivity is False and default.mu_values == (250.0, 500.0, 750.0, 1000.0, 1250.0, 1500.0)
+    assert glide._options(parser.parse_args(["--sensitivity"])).sensitivity is True

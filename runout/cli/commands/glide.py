@@ -1,8 +1,10 @@
 """The paper's snow-glide study (§5): glide-box runs for a list of plastic viscosities, the glide and
 creep factors N and K from the sawdust column, the regression mu_p = c1 N + c2 K + c0 with its
-statistics, the sensitivity to basal slip and resolution, and the inverse (mu_p from measured N, K).
+statistics, the inverse (mu_p from measured N, K) and, with --sensitivity, the sensitivity to basal slip
+and resolution.
 
   runout glide                                   # the paper's six runs, report in runout-output/glide/
+  runout glide --sensitivity                     # also the beta_s and resolution variants (slow)
   runout glide --mu-p 250,500,1000,2000 --snow-type granular --beta 5e6
   runout glide --snow-table my_snow.csv --snow-type layer3
   runout glide --calibrate beta+density          # fit beta_s (and density) to the paper's mu_p = 250 row
@@ -39,7 +41,9 @@ def configure(parser) -> None:
                              "or at its outermost particles")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a scene value, e.g. --set numerics.l0_m=0.0005")
-    parser.add_argument("--no-sensitivity", action="store_true", help="skip the beta_s and resolution variants")
+    parser.add_argument("--sensitivity", action="store_true",
+                        help="also run the beta_s and resolution variants (about 25x the time of the six runs)")
+    parser.add_argument("--no-sensitivity", action="store_true", help=argparse.SUPPRESS)  # the default now
     parser.add_argument("--beta-factors", default="0.5,2", metavar="LIST",
                         help="sensitivity: beta_s times each factor (default: 0.5,2)")
     parser.add_argument("--spacings-mm", default="2,0.5", metavar="LIST",
@@ -103,7 +107,7 @@ def _options(args):
         mu_values=parse_list(args.mu_p, "--mu-p") if args.mu_p is not None else PAPER_MU_P,
         beta_factors=parse_list(args.beta_factors, "--beta-factors"),
         spacings_m=tuple(1e-3 * v for v in parse_list(args.spacings_mm, "--spacings-mm")),
-        sensitivity=not args.no_sensitivity, calibrate=args.calibrate, calibrate_target=target,
+        sensitivity=args.sensitivity and not args.no_sensitivity, calibrate=args.calibrate, calibrate_target=target,
         inverse=tuple(args.inverse) if args.inverse is not None else None, figures=not args.no_figures,
         out_dir=Path(args.out) if args.out else Path("runout-output") / "glide", progress=not args.no_progress,
         resume=args.resume)
