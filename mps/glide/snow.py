@@ -1,14 +1,16 @@
-"""The snow-property table: density, hardness, shear and tensile strength by snow type.
+r"""The snow-property table: density and shear strength by snow type (hardness and tensile strength optional).
 
 The paper's Table 1 (means of measurements at Yuzawa, Niigata, 1989-90 and Shiozawa, 1996) is lost
-from its text. The table shipped here (``snow_properties.csv``, package data) replaces it with
-literature values for the Japanese snow classes (新雪 new snow, こしまり雪 lightly compacted, しまり雪
-compacted, ざらめ雪 granular) at a typical density of each class: shear strength from the density
-regressions of shear-frame tests (Jamieson & Johnston 2001), tensile strength from in-situ tensile tests
-(Jamieson & Johnston 1990), hand hardness index of the international classification (Fierz et al.
-2009: 1 fist ... 5 knife, 6 ice), density ranges from Mellor (1975) and the review of Shapiro et al.
-(1997). The ``basis`` column says how each value was obtained; check them against the sources before
-relying on them, and prefer your own measurements: any CSV with the same columns can replace the table.
+from its text. The table shipped here (``snow_properties.csv``, package data) gives, for the Japanese
+snow classes (新雪 new snow, こしまり雪 lightly compacted, しまり雪 compacted, ざらめ雪 granular) mapped to
+the grain shapes PP, DF, RG and MF, the shear strength of the grain-type regressions
+:math:`\tau = A\,(\rho/917)^B` (kPa) that SNOWPACK (WSL-SLF, ``StabilityAlgorithms::
+setShearStrengthDEFAULT``) implements and cites to Jamieson & Johnston (1998, Ann. Glaciol. 26, 296-302;
+2001, Ann. Glaciol. 32, 59-69): PP A = 2.85, B = 1.13; DF 8.75, 1.54; RG 7.39, 1.20; MF 21.0, 1.24. The
+density of each row is a representative value chosen for its class, with no source: give a measured
+density (``--density``) or your own table (``--snow-table``). An earlier version listed tensile strengths
+and hand hardness indices written from memory; they had no verified source and were removed (the columns
+stay, empty, for a user's own table).
 
 Only the shear strength enters the study (as the Bingham yield value τ_y, as in the paper) and, unless
 overridden, the density. In the glide box the shear stress stays near ρ g h sin θ ≈ 20 Pa, far below

@@ -26,7 +26,7 @@ def test_products(study_dir):
         rows = list(csv.DictReader(fh))
     assert [float(r["mu_p_pa_s"]) for r in rows] == [250.0, 500.0, 1000.0, 1500.0]
     summary = json.loads((study_dir / "summary.json").read_text())
-    assert summary["settings"]["snow_type"] == "compacted" and summary["settings"]["yield_stress_pa"] == 2740.0
+    assert summary["settings"]["snow_type"] == "compacted" and summary["settings"]["yield_stress_pa"] == 2326.0
     assert summary["regression"]["anova"][1]["df"] == 1
     slopes = summary["formula"]["slopes"]
     fitted = summary["regression"]["fitted"]

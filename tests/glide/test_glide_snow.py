@@ -13,15 +13,17 @@ def test_shipped_table_has_sources_and_plausible_values():
     assert {"new", "lightly_compacted", "compacted", "granular"} <= set(table.types)
     densities = [table.get(n).density_kg_per_m3 for n in ("new", "lightly_compacted", "compacted")]
     assert densities == sorted(densities)               # denser with compaction
+    regressions = {"PP": (2.85, 1.13), "DF": (8.75, 1.54), "RG": (7.39, 1.20), "MF": (21.0, 1.24)}
     for snow in table:
         assert 0 < snow.density_kg_per_m3 < ICE_DENSITY
-        assert snow.shear_strength_pa > 0 and snow.tensile_strength_pa > snow.shear_strength_pa
-        assert 1 <= snow.hand_hardness_index <= 6
-        assert snow.text["source"] and snow.text["basis"]
+        # every shear strength is the cited grain-type regression (SNOWPACK's setShearStrengthDEFAULT,
+        # Jamieson & Johnston 1998, 2001) at the row's density, to the Pa it is rounded to
+        a, b = regressions[snow.text["grain_shape_icssg"]]
+        assert snow.shear_strength_pa == pytest.approx(a * 1e3 * (snow.density_kg_per_m3 / ICE_DENSITY) ** b, abs=0.5)
+        assert snow.tensile_strength_pa is None and snow.hand_hardness_index is None   # no verified source
+        assert "Jamieson & Johnston" in snow.text["source"] and "not from a source" in snow.text["basis"]
     # the default snow type is the one of the default scene (350 kg/m^3)
     assert table.get("compacted").density_kg_per_m3 == 350.0
-    # shear strength from the rounded-grain regression 14.5 kPa (rho/917)^1.73 at 350 kg/m^3
-    assert table.get("compacted").shear_strength_pa == pytest.approx(14.5e3 * (350 / 917) ** 1.73, rel=2e-3)
 
 
 def test_user_table(tmp_path):
