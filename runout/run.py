@@ -78,6 +78,7 @@ def run_scene(scene: Scene, *, out_dir: str | Path | None = None, resume: bool =
     directory = model_output_dir(out_dir, scene.values["output"]["directory"])
     check_scene(scene)  # memory estimates first: a scene that cannot fit is refused before anything is written
     created = not directory.exists()
+    before = set() if created or not directory.is_dir() else set(directory.iterdir())
     if resume:
         if scene.model not in RESUMABLE_MODELS:
             raise InputError(f"--resume: {scene.model!r} runs are not checkpointed (only "
@@ -96,7 +97,7 @@ def run_scene(scene: Scene, *, out_dir: str | Path | None = None, resume: bool =
         summary = dict(scene.spec.run(scene, options))
     except InputError:
         if not resume:  # refused input leaves nothing behind (a crash leaves scene.toml: an unfinished run)
-            _undo_claim(directory, created)
+            _undo_claim(directory, created, before)
         raise
     summary.update({
         "model": scene.model,
@@ -111,9 +112,17 @@ def run_scene(scene: Scene, *, out_dir: str | Path | None = None, resume: bool =
     return summary, directory
 
 
-def _undo_claim(directory: Path, created: bool) -> None:
-    """Remove the ``scene.toml`` of a run refused before it wrote anything else (and its new folder)."""
-    (directory / "scene.toml").unlink(missing_ok=True)
+def _undo_claim(directory: Path, created: bool, before: set) -> None:
+    """Remove the ``scene.toml`` of a run refused before it wrote anything else (and its new folder).
+
+    A run that wrote products before it was refused keeps its ``scene.toml``: the folder then holds an
+    unfinished run of that scene, which the next run replaces or refuses like any other.
+    """
+    marker = directory / "scene.toml"
+    written = set(directory.iterdir()) - before - {marker} if directory.is_dir() else set()
+    if written:
+        return
+    marker.unlink(missing_ok=True)
     if created and directory.is_dir() and not any(directory.iterdir()):
         directory.rmdir()
 
