@@ -49,7 +49,9 @@ def test_calibrated_avakot_ensemble_matches_the_reference_runout_angle(tmp_path,
     assert comp["ours"]["runout_angle_deg"] == pytest.approx(31.03, abs=0.75)
     assert comp["footprint_overlap"]["jaccard"] > 0.4
     with rasterio.open(AVAFRAME / "avaKot" / "Inputs" / "avaKot.tif") as src:
-        transform, crs, shape = src.transform, src.crs, src.shape
+        transform, shape = src.transform, src.shape
+    # the DEM has no CRS: the rasters take the one of the release's relKot.prj (MGI Austria Lambert)
+    crs = rasterio.crs.CRS.from_wkt((AVAFRAME / "avaKot" / "Inputs" / "REL" / "relKot.prj").read_text())
     for name in ("reach_probability", "max_pressure", "max_speed_p50", "comparison", "reference_ppr"):
         with rasterio.open(tmp_path / f"{name}.tif") as src:
             assert src.transform.almost_equals(transform, precision=1e-6) and src.shape == shape

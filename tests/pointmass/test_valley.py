@@ -101,7 +101,7 @@ def test_default_scene_gives_a_plausible_path_and_width():
     assert float((env[0] - env[1]).max()) == pytest.approx(s["spread_width_m"], rel=1e-12)
     assert s["end_reason"] == "left_grid"                               # the paper's valley has no run-out
     assert s["runout_length_m"] == pytest.approx(460.0, abs=1e-6)       # release centroid x = 40 m
-    assert 25.0 < s["max_speed_mps"] < 35.0
+    assert 20.0 < s["max_speed_mps"] < 35.0    # 24.0 m/s with the 1600 m^2 release (30.3 when it counted 2500)
     assert 15.0 < s["spread_width_m"] < 60.0                            # comparable to the 40 m release
     stops = run(load_scene("valley_runout")).summary()
     assert stops["end_reason"] == "stopped" and 500.0 < stops["runout_length_m"] < 760.0
