@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from numbers import Real
 
-from runout.errors import InputError
+from dem_terrains.errors import InputError
 
 
 def as_finite(owner: str, key: str, value) -> float:

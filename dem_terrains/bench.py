@@ -16,8 +16,8 @@ import numba
 import numpy as np
 from scipy.interpolate import RectBivariateSpline
 
+from dem_terrains.errors import InputError
 from dem_terrains.sampler import BicubicSampler
-from runout.errors import InputError
 
 #: Target throughput of the numba sampler on 2 cores (points per second).
 TARGET_POINTS_PER_S = 1e7

@@ -29,10 +29,10 @@ from rasterio.errors import RasterioError
 from rasterio.warp import Resampling, reproject
 
 from dem_terrains._validate import as_positive
+from dem_terrains.errors import InputError
 from dem_terrains.raster import grid_from_raster, lower_left_node_xy, raster_to_nodes
 from dem_terrains.sampler import BicubicSampler
 from dem_terrains.terrain import ELEVATION, Terrain
-from runout.errors import InputError
 
 #: Relative tolerance on |a| == |e| for square pixels.
 SQUARE_RTOL = 1e-9

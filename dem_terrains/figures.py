@@ -15,15 +15,15 @@ import os
 from pathlib import Path
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib import colormaps
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import LightSource, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
-from runout.errors import InputError
-from runout.io.atomic import atomic_path
+from dem_terrains.atomic import atomic_path
+from dem_terrains.errors import InputError
 
 #: Elevation colours: the land part of gist_earth (green - brown - white), no sea blues.
 _ELEVATION_CMAP = ListedColormap(colormaps["gist_earth"](np.linspace(0.3, 0.98, 256)), name="terrain_land")

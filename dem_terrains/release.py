@@ -31,10 +31,10 @@ import numpy as np
 from rasterio.features import rasterize
 
 from dem_terrains._validate import as_finite, as_non_negative, as_positive
+from dem_terrains.errors import InputError
 from dem_terrains.raster import raster_to_nodes
 from dem_terrains.surface import STATUS_OK
 from dem_terrains.vector import crs_match, read_polygons
-from runout.errors import InputError
 
 RELEASE_DEPTH = "snow__release_depth"
 ERODIBLE_DEPTH = "snow__erodible_depth"

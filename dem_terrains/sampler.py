@@ -65,8 +65,8 @@ import numba
 import numpy as np
 
 from dem_terrains._validate import as_finite, as_positive
+from dem_terrains.errors import InputError
 from dem_terrains.surface import SurfaceEvaluator
-from runout.errors import InputError
 
 NAN = math.nan
 #: Tolerance (in cells) of the domain test.

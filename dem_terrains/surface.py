@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from runout.errors import InputError
+from dem_terrains.errors import InputError
 
 STATUS_OK = 0
 STATUS_OUTSIDE = 1

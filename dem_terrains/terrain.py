@@ -1,8 +1,8 @@
 """The :class:`Terrain`: a Landlab grid, its surface evaluator and its georeferencing.
 
 See ``docs/CONTRACTS.md`` ("dem_terrains.Terrain"). A terrain is built from an analytic surface
-(:meth:`Terrain.from_analytic`) or read from a DEM file (:func:`dem_terrains.dem.read_dem`,
-:meth:`Terrain.from_dem`). Its ``transform`` describes the *node raster*: pixel centres are the grid
+(:meth:`Terrain.from_analytic`) or read from a DEM file (:func:`dem_terrains.dem.read_dem`, which imports this module, not the other way
+round). Its ``transform`` describes the *node raster*: pixel centres are the grid
 nodes, north-up, so anything computed at nodes can be written back as a GeoTIFF that overlays the input
 DEM exactly (:meth:`Terrain.write_geotiff`).
 """
@@ -17,9 +17,9 @@ import rasterio
 from affine import Affine
 from landlab import RasterModelGrid
 
+from dem_terrains.atomic import atomic_path
+from dem_terrains.errors import InputError
 from dem_terrains.raster import grid_transform, nodes_to_raster
-from runout.errors import InputError
-from runout.io.atomic import atomic_path
 
 ELEVATION = "topographic__elevation"
 
@@ -83,13 +83,6 @@ class Terrain:
         return cls(grid, surface, transform=grid_transform(grid), crs=None,
                    nodata_mask=np.zeros(grid.number_of_nodes, dtype=bool), name=surface.name,
                    source=f"analytic:{surface!r}")
-
-    @classmethod
-    def from_dem(cls, path: str | os.PathLike, *, resample_to_m: float | None = None) -> "Terrain":
-        """Read a DEM file; see :func:`dem_terrains.dem.read_dem`."""
-        from dem_terrains.dem import read_dem
-
-        return read_dem(path, resample_to_m=resample_to_m)
 
     # -- attributes -------------------------------------------------------------------------------
     @property

@@ -23,7 +23,7 @@ import shapefile
 from rasterio.crs import CRS
 from rasterio.errors import CRSError
 
-from runout.errors import InputError
+from dem_terrains.errors import InputError
 
 _POLYGON_TYPES = {shapefile.POLYGON, shapefile.POLYGONZ, shapefile.POLYGONM}
 _SHAPEFILE_SUFFIXES = (".shp",)

@@ -4,13 +4,14 @@ The point-mass Python API is available lazily from the top level (``import runou
 numpy is imported until one of these names is used): :func:`load_dem`, :func:`load_release`,
 :func:`pointmass_scene`, :func:`run_path`, :func:`run_ensemble` (see :mod:`runout.pointmass.api`).
 """
-__version__ = "0.1.0"
+from runout.version import __version__
 
 _POINTMASS_API = ("load_dem", "load_release", "pointmass_scene", "run_path", "run_ensemble")
 
 
 def __getattr__(name):
     if name in _POINTMASS_API:
+        # lazy for start-up speed: ``import runout`` loads no numpy (see the module docstring)
         from runout.pointmass import api
 
         return getattr(api, name)

@@ -8,7 +8,7 @@ errors that list the known ones.
 
 Example
 -------
->>> from runout.scene.schema import Number, Table
+>>> from runout.schema import Number, Table
 >>> reg = EffectRegistry("demo")
 >>> @reg.register("friction", Table({"mu": Number("Coulomb coefficient", minimum=0)}), "Coulomb friction")
 ... class Friction:
@@ -24,7 +24,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from runout.scene.schema import Context, Section, Spec, Table, _show
+from runout.schema import Context, Section, Spec, Table, _show
 
 _REGISTRIES: dict[str, "EffectRegistry"] = {}
 

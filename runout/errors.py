@@ -1,26 +1,6 @@
-"""Error types shared by every package of the project.
+"""Error types of the project, re-exported from :mod:`dem_terrains.errors` (the base layer defines them
+so that every package can raise them; ``runout.errors.InputError is dem_terrains.errors.InputError``)."""
 
-Bad input must produce one clear line that names the file, key or value and what is allowed; the CLI
-turns :class:`InputError` into that line and exit code 2. This module has no dependencies so that every
-package (``dem_terrains``, ``mps``) can import it cheaply.
-"""
+from dem_terrains.errors import InputError, SimulationError
 
-from __future__ import annotations
-
-
-class InputError(ValueError):
-    """Invalid user input (scene, file, option); the message is a single line.
-
-    Parameters
-    ----------
-    message : str
-        What is wrong and what is allowed. Newlines are folded into spaces so that the
-        message stays on one line whatever the caller passed.
-    """
-
-    def __init__(self, message: str):
-        super().__init__(" ".join(str(message).split()))
-
-
-class SimulationError(RuntimeError):
-    """A run could not continue (for example a solver that failed to converge)."""
+__all__ = ["InputError", "SimulationError"]

@@ -1,33 +1,44 @@
 """The model registry: which model runs a scene, and how.
 
-A model module creates a :class:`ModelSpec` and passes it to :func:`register_model` when imported.
-:data:`MODEL_MODULES` says where each model lives so that scenes can name a model without the caller
-importing it first.
+A model module creates a :class:`ModelSpec` and passes it to :func:`register_model` when imported. The
+core names no model: the catalog is the entry-point group ``runout.models`` of the distribution (one
+line per model in ``pyproject.toml``, ``[project.entry-points."runout.models"]``, ``NAME = "module"``),
+so that scenes can name a model without the caller importing it first. From a source checkout (the
+``pyproject.toml`` next to the package) that table is read directly, so a checkout whose installed
+metadata is older still finds its own models.
 """
 
 from __future__ import annotations
 
+import functools
 import importlib
+import importlib.metadata
+import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable
+from typing import Any, Callable
 
 from runout.effects import EffectRegistry
 from runout.errors import InputError
-from runout.scene.schema import Table
+from runout.schema import Table
 
-if TYPE_CHECKING:  # pragma: no cover
-    from runout.scene.load import Scene
+#: entry-point group listing the models (name -> module that registers it)
+ENTRY_POINT_GROUP = "runout.models"
+_SOURCE_PYPROJECT = Path(__file__).resolve().parent.parent / "pyproject.toml"
 
-#: model name -> module that registers it
-MODEL_MODULES: dict[str, str] = {
-    "terrain": "runout.terrain_model",
-    "pointmass": "runout.pointmass.scene",
-    "mps": "mps.scene",
-    "granular": "mps.granular.scene",
-    "hazard": "runout.hazard.scene",
-    "compare": "runout.compare.scene",
-}
+
+@functools.cache
+def model_modules() -> dict[str, str]:
+    """Model name -> module that registers it, in catalog order.
+
+    Read from the source tree's ``pyproject.toml`` when the package runs from a checkout, else from the
+    installed distribution's entry points.
+    """
+    if _SOURCE_PYPROJECT.is_file():
+        project = tomllib.loads(_SOURCE_PYPROJECT.read_text(encoding="utf-8")).get("project", {})
+        if project.get("name") == "runout":
+            return dict(project.get("entry-points", {}).get(ENTRY_POINT_GROUP, {}))
+    return {ep.name: ep.value for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)}
 
 
 @dataclass
@@ -62,7 +73,7 @@ class ModelSpec:
     doc: str
     schema: Table
     effects: EffectRegistry
-    run: Callable[["Scene", RunOptions], dict]
+    run: Callable[[Any, RunOptions], dict]  # (runout.scene.load.Scene, RunOptions) -> summary
 
 
 _MODELS: dict[str, ModelSpec] = {}
@@ -77,16 +88,17 @@ def register_model(spec: ModelSpec) -> ModelSpec:
 def get_model(name: str, source: str = "<scene>") -> ModelSpec:
     """The model called ``name``, importing its module on first use."""
     if name not in _MODELS:
-        module = MODEL_MODULES.get(name)
+        modules = model_modules()
+        module = modules.get(name)
         if module is None:
             raise InputError(f"{source}: key 'model': {name!r}: allowed: "
-                             + ", ".join(repr(m) for m in MODEL_MODULES))
+                             + ", ".join(repr(m) for m in modules))
         importlib.import_module(module)
     return _MODELS[name]
 
 
 def available_models() -> tuple[str, ...]:
-    return tuple(MODEL_MODULES)
+    return tuple(model_modules())
 
 
 def model_output_dir(options_out: str | Path | None, scene_out: str) -> Path:

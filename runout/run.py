@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from runout import __version__
 from runout.io.atomic import write_text
 from runout.models import RunOptions, model_output_dir
 from runout.scene.load import Scene
+from runout.version import __version__
 
 
 def _jsonable(value):

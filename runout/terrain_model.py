@@ -30,6 +30,8 @@ def write_terrain_products(terrain, release_section, out_dir: Path, figures: boo
     figures : bool
         Also write ``terrain.png``.
     """
+    # lazy for start-up speed: numpy, matplotlib and rasterio load when the terrain is written, not when
+    # the model is registered to validate a scene
     import numpy as np
 
     from dem_terrains import figures as terrain_figures

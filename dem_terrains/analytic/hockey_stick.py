@@ -30,7 +30,7 @@ import numba
 
 from dem_terrains._validate import as_finite, as_in_range, as_positive
 from dem_terrains.analytic.base import P0, AnalyticSurface, outside, outside_result
-from runout.errors import InputError
+from dem_terrains.errors import InputError
 
 
 @numba.njit(cache=True)

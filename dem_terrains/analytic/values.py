@@ -17,8 +17,8 @@ from dem_terrains.analytic.hockey_stick import HockeyStick
 from dem_terrains.analytic.inclined_plane import InclinedPlane
 from dem_terrains.analytic.parabola import Parabola
 from dem_terrains.analytic.parabolic_valley import ParabolicValley
+from dem_terrains.errors import InputError
 from dem_terrains.surface import STATUS_OK
-from runout.errors import InputError
 
 _LOCATIONS = ("node", "cell")
 

@@ -1,6 +1,6 @@
 """Contact storage that survives neighbour-list rebuilds.
 
-The shared Verlet list (:class:`mps.neighbors.NeighborList`, radius ``2 R_max`` plus a skin, in its
+The shared Verlet list (:class:`mps.core.neighbors.NeighborList`, radius ``2 R_max`` plus a skin, in its
 ``half`` form) gives every particle its partners j > i (every pair is computed once, by its lower
 index). Per-contact state lives in slot arrays aligned with the list: one 64-byte record per slot
 ``hist[s] = (tangential spring (3), rolling spring (3), twisting angle, spare)`` (a contact's history
@@ -17,9 +17,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from mps.core.neighbors import NeighborList
 from mps.granular.blocks import MAX_BLOCKS, row_work, slab_blocks
 from mps.granular.contact import HIST_COLUMNS, WALL_NORMAL, wall_closest
-from mps.neighbors import NeighborList
 
 
 @njit(cache=True, parallel=True)

@@ -92,6 +92,7 @@ def clipped_restitution(restitution: float) -> float:
     >>> round(clipped_restitution(0.5), 4)
     0.5503
     """
+    # lazy for start-up speed: scipy loads only when this runs
     from scipy.optimize import brentq
 
     z = damping_ratio(restitution)

@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from mps.neighbors import NeighborList
+from mps.core.neighbors import NeighborList
 
 
 def sample_radii(rng: np.random.Generator, n: int, diameter: float, spread: float) -> np.ndarray:

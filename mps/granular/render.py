@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from runout.io.atomic import atomic_path
+from dem_terrains.atomic import atomic_path
 
 #: the paper's colours: settled snow yellow, new snow red; further materials after them
 LAYER_COLORS = ("#e8c21a", "#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#8c564b")
@@ -38,6 +38,7 @@ def density_grid(points: np.ndarray, radius: float, spacing: float, dims: int):
     Each particle adds a Gaussian of standard deviation ``radius`` normalised so that a packing of
     solid fraction ~0.6 (3-D) / 0.8 (2-D) gives about 1.
     """
+    # lazy for start-up speed: scipy loads only when this runs
     from scipy.ndimage import gaussian_filter
 
     lo = points[:, :dims].min(axis=0) - 4 * radius
@@ -52,6 +53,7 @@ def density_grid(points: np.ndarray, radius: float, spacing: float, dims: int):
 
 
 def _figure(size=(8, 5)):
+    # lazy for start-up speed: matplotlib loads only when this runs
     from matplotlib.figure import Figure
 
     return Figure(figsize=size, dpi=120)
@@ -74,6 +76,7 @@ def _wall_lines_2d(ax, walls, to_world):
 
 def particles_2d(path: Path, x, radius, material, names, walls, to_world, title: str, ax=None) -> Path | None:
     """Disks coloured by layer in the world x-z plane."""
+    # lazy for start-up speed: matplotlib loads only when this runs
     from matplotlib.collections import EllipseCollection
 
     fig = None
@@ -112,6 +115,7 @@ def _limits(ax, pts2, walls, to_world):
 
 
 def _legend(ax, names, material):
+    # lazy for start-up speed: matplotlib loads only when this runs
     from matplotlib.patches import Patch
 
     present = sorted(set(int(m) for m in material))
@@ -120,6 +124,7 @@ def _legend(ax, names, material):
 
 def surface_2d(path: Path, x, radius, material, names, walls, to_world, title: str) -> Path:
     """Filled iso-line (level 0.5) of the splatted density, coloured by the nearest particle's layer."""
+    # lazy for start-up speed: scipy loads only when this runs
     from scipy.spatial import cKDTree
 
     pts = world_points(x, to_world)[:, [0, 2]]
@@ -132,6 +137,7 @@ def surface_2d(path: Path, x, radius, material, names, walls, to_world, title: s
     layer = np.asarray(material)[nearest].reshape(X.shape).astype(float)
     fig = _figure()
     ax = fig.add_subplot(1, 1, 1)
+    # lazy for start-up speed: matplotlib loads only when this runs
     from matplotlib.colors import ListedColormap
 
     count = max(int(np.max(material)) + 1, 1)
@@ -150,10 +156,12 @@ def surface_2d(path: Path, x, radius, material, names, walls, to_world, title: s
 
 
 def _plotter():
+    # lazy for start-up speed: pyvista loads only when this runs
     import pyvista as pv
 
     pv.OFF_SCREEN = True
     try:
+        # lazy for start-up speed: vtk loads only when this runs
         import vtk
 
         vtk.vtkLogger.SetStderrVerbosity(vtk.vtkLogger.VERBOSITY_OFF)
@@ -204,6 +212,7 @@ def particles_3d(path: Path, x, radius, material, names, walls, to_world, title:
 
 def surface_3d(path: Path, x, radius, material, names, walls, to_world, title: str) -> Path:
     """Iso-surface (level 0.5) of the splatted density, coloured by the nearest particle's layer."""
+    # lazy for start-up speed: scipy loads only when this runs
     from scipy.spatial import cKDTree
 
     pv, plotter = _plotter()

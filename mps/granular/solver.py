@@ -19,13 +19,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from dem_terrains.errors import SimulationError
 from mps.granular import integrate
 from mps.granular.contact_list import ContactList
 from mps.granular.particles import ParticleArrays
 from mps.granular.specialised import LAWS, contact_kernel
 from mps.granular.stages import Stage, StageRunner
+from mps.granular.terrain_contact import terrain_contacts
 from mps.granular.walls import WallSet
-from runout.errors import SimulationError
 
 ENERGY_NAMES = ("kinetic_translational_J", "kinetic_rotational_J", "potential_J", "elastic_J",
                 "dissipated_damping_J", "dissipated_sliding_J", "dissipated_rolling_J", "dissipated_twisting_J")
@@ -150,8 +151,6 @@ class GranularSolver:
                      c.walls_tuple(self.wall_material), (p.elastic, p.lost), self.pp, dt)
 
     def _terrain(self, dt):
-        from mps.granular.terrain_contact import terrain_contacts
-
         s = self.terrain.surface
         ht, hr, hq, hs = self._terrain_state
         terrain_contacts(self.p.kernel_tuple(), (ht, hr, hq, hs, self.p.force, self.p.torque),

@@ -30,6 +30,7 @@ from mps.granular.laws import (
     twisting_spring,
 )
 
+
 @njit(cache=True, error_model="numpy")
 def _block_linear_none_none_none(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
     for r in range(bptr[b], bptr[b + 1]):

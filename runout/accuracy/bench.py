@@ -15,7 +15,10 @@ import os
 import platform
 from pathlib import Path
 
+from runout.accuracy.figures import error_time_figure, two_layer_figure
+from runout.accuracy.report import print_ladder, write_report
 from runout.errors import InputError
+from runout.run import write_json
 
 #: model -> module with ``ladders(quick)``
 MODULES = {"pointmass": "runout.accuracy.pointmass", "mps": "runout.accuracy.mps",
@@ -38,10 +41,6 @@ def machine_line() -> str:
 
 def write_products(ladders, out_dir: Path) -> dict:
     """Figures, ``accuracy.md`` and ``accuracy.json`` of ``ladders`` in ``out_dir``; returns the names."""
-    from runout.accuracy.figures import error_time_figure, two_layer_figure
-    from runout.accuracy.report import write_report
-    from runout.run import write_json
-
     out_dir.mkdir(parents=True, exist_ok=True)
     figures: dict[str, list[str]] = {}
     for model in dict.fromkeys(lad.model for lad in ladders):
@@ -61,8 +60,6 @@ def write_products(ladders, out_dir: Path) -> dict:
 
 def run_benchmark(args) -> dict:
     """Run the ladders of ``args.target`` (or all), print them, write the report; return the figures."""
-    from runout.accuracy.report import print_ladder
-
     models = models_of(getattr(args, "target", None))
     quick = bool(getattr(args, "quick", False))
     out_dir = Path(args.out) if getattr(args, "out", None) is not None else DEFAULT_OUT

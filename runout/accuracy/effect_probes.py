@@ -24,9 +24,14 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import importlib
 from typing import Callable, Iterator
 
+from mps.granular import integrate, solver
+from runout.adapters.granular.simulation import Simulation
+from runout.adapters.mps.build import build_simulation
 from runout.errors import InputError
+from runout.scene.load import validate
 
 MODELS = ("pointmass", "mps", "granular")
 
@@ -36,9 +41,10 @@ def registry(model: str):
     if model == "pointmass":
         from runout.pointmass.effects import EFFECTS
     elif model == "mps":
-        from mps.effects import EFFECTS
+        # the registry of the model asked for: only that model's modules load
+        from runout.adapters.mps.effects import EFFECTS
     elif model == "granular":
-        from mps.granular.effects import EFFECTS
+        from runout.adapters.granular.effects import EFFECTS
     else:
         raise InputError(f"effects: model {model!r}: allowed: {', '.join(MODELS)}")
     return EFFECTS
@@ -117,12 +123,12 @@ MPS_PARAMS = {
 }
 #: the kernels (module, function) each MPS effect's stages call
 MPS_KERNELS = {
-    "pressure": (("mps.operators", "number_density"), ("mps.pressure", "free_surface"),
-                 ("mps.pressure", "baseline_rhs"), ("mps.pressure", "assemble_ppe"),
-                 ("mps.operators", "pressure_gradient")),
-    "viscosity": (("mps.viscosity", "explicit_viscosity"), ("mps.viscosity", "assemble_implicit")),
-    "bingham": (("mps.operators", "strain_rate"), ("mps.rheology", "viscosity_field")),
-    "collision": (("mps.collision", "collide"),),
+    "pressure": (("mps.fluid.operators", "number_density"), ("mps.fluid.pressure", "free_surface"),
+                 ("mps.fluid.pressure", "baseline_rhs"), ("mps.fluid.pressure", "assemble_ppe"),
+                 ("mps.fluid.operators", "pressure_gradient")),
+    "viscosity": (("mps.fluid.viscosity", "explicit_viscosity"), ("mps.fluid.viscosity", "assemble_implicit")),
+    "bingham": (("mps.fluid.operators", "strain_rate"), ("mps.fluid.rheology", "viscosity_field")),
+    "collision": (("mps.fluid.collision", "collide"),),
 }
 
 
@@ -131,8 +137,6 @@ def mps_scene(effects: tuple[str, ...], *, ratio: int = 5, length_ratio: int = 1
 
     Without ``bingham`` but with ``viscosity`` the fluid is Newtonian at μ_0 (2000 Pa s).
     """
-    from runout.scene.load import validate
-
     h = 0.02
     l0 = h / ratio
     fluid = {"density_kg_per_m3": 1000.0}
@@ -152,8 +156,6 @@ def counting_kernels(targets: dict[str, tuple[tuple[str, str], ...]]) -> Iterato
     ``targets`` maps a counter name to ``(module, attribute)`` pairs; every call of any of them adds one
     to that counter. The originals are put back on exit.
     """
-    import importlib
-
     counts = {name: 0 for name in targets}
     saved = []
 
@@ -183,8 +185,6 @@ def mps_counts(scene, steps: int = 3) -> dict:
     A fixed number of steps, not the scene's end time: without viscosity the film is inviscid and the
     Courant limit would take thousands of steps to the same time.
     """
-    from mps.scene import build_simulation
-
     with counting_kernels(MPS_KERNELS) as counts:
         sim, _ = build_simulation(scene)
         for _ in range(steps):
@@ -211,8 +211,6 @@ GRANULAR_SLOTS = {"contact": (0, None), "sliding_friction": (1, "none"), "rollin
 def granular_scene(effects: tuple[str, ...], *, width_m: float = 0.004, height_m: float = 0.005,
                    t_end_s: float = 0.002):
     """A collapsing column of 1 mm spheres (3-D, ~90 grains) with the given effects."""
-    from runout.scene.load import validate
-
     return validate({"model": "granular", "seed": 12345,
                      "case": {"kind": "repose", "material": "g", "column_width_m": width_m,
                               "column_height_m": height_m},
@@ -224,8 +222,6 @@ def granular_scene(effects: tuple[str, ...], *, width_m: float = 0.004, height_m
 @contextlib.contextmanager
 def counting_contact_stage() -> Iterator[dict[str, int]]:
     """Count calls of the compiled contact stage per effect whose law it binds, and of gravity."""
-    from mps.granular import integrate, solver
-
     counts = {name: 0 for name in (*GRANULAR_SLOTS, "gravity")}
     original_kernel, original_gravity = solver.contact_kernel, integrate.add_gravity
 
@@ -253,8 +249,6 @@ def counting_contact_stage() -> Iterator[dict[str, int]]:
 
 def granular_counts(scene) -> dict:
     """Per-effect kernel call counts of a run of ``scene``."""
-    from mps.granular.simulation import Simulation
-
     with counting_contact_stage() as counts:
         sim = Simulation(scene)
         sim.advance(sim.total_steps)

@@ -23,7 +23,11 @@ import time
 import numpy as np
 
 from runout.accuracy import effect_probes as P
+from runout.adapters.granular.simulation import Simulation
+from runout.adapters.mps.build import build_simulation
 from runout.errors import InputError
+from runout.pointmass import layout as L
+from runout.pointmass.simulation import run_path
 
 
 def variants(model: str) -> list[tuple[str, tuple[str, ...]]]:
@@ -34,9 +38,6 @@ def variants(model: str) -> list[tuple[str, tuple[str, ...]]]:
 
 def prepare_pointmass(effects, batch: int = 100):
     """A call running ``batch`` copies of the member (serial kernel), and its figures."""
-    from runout.pointmass import layout as L
-    from runout.pointmass.simulation import run_path
-
     run = run_path(P.pointmass_scene(effects))
     rows = np.repeat(run.start.row()[None, :], batch, axis=0)
     out = run.model.run(rows, record=False, parallel=False).out       # compiles, if needed
@@ -54,8 +55,6 @@ def prepare_pointmass(effects, batch: int = 100):
 
 def prepare_mps(effects, steps: int = 5, ratio: int = 20):
     """A call advancing the film ``steps`` steps, and its figures."""
-    from mps.scene import build_simulation
-
     sim, _ = build_simulation(P.mps_scene(effects, ratio=ratio, length_ratio=20, t_end_s=1e9))
     for _ in range(3):                                   # compilation and the first steps
         sim.step()
@@ -73,8 +72,6 @@ def prepare_mps(effects, steps: int = 5, ratio: int = 20):
 
 def prepare_granular(effects, steps: int = 10):
     """A call advancing a collapsing column of ~3000 spheres ``steps`` steps, and its figures."""
-    from mps.granular.simulation import Simulation
-
     sim = Simulation(P.granular_scene(effects, width_m=0.012, height_m=0.02, t_end_s=1.0))
     sim.advance(3)
     n = int(sim.solver.p.n)

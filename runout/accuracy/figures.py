@@ -15,6 +15,7 @@ from runout.io.atomic import atomic_path
 
 
 def _figure(width: float, height: float, ncols: int = 1):
+    # lazy for start-up speed: matplotlib loads only when this runs
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 

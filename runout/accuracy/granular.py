@@ -31,6 +31,8 @@ import numpy as np
 
 from mps.granular.materials import clipped_restitution
 from runout.accuracy.ladder import Ladder, Rung
+from runout.adapters.granular.simulation import Simulation
+from runout.scene.load import load_scene, validate
 
 G = 9.81
 V0, MU = 0.1, 0.3
@@ -43,8 +45,6 @@ MATERIAL = {"diameter_m": 1e-3, "density_kg_per_m3": 1000.0}
 
 def granular_scene(case: dict, effects: dict, numerics: dict, *, dimension: int = 3, seed: int = 12345):
     """A validated granular scene with material ``g`` (1 mm, 1000 kg/m³)."""
-    from runout.scene.load import validate
-
     return validate({"model": "granular", "seed": seed, "case": case, "materials": {"g": dict(MATERIAL)},
                      "effects": effects, "numerics": {"dimension": dimension, **numerics}})
 
@@ -57,8 +57,6 @@ def _fixed_step(fraction: float, t_end: float) -> dict:
 
 def restitution_rebound(fraction: float, e_target: float = 0.5) -> tuple[float, float, int]:
     """(rebound ratio, wall s, steps) of the wall impact at time-step fraction ``fraction``."""
-    from mps.granular.simulation import Simulation
-
     scene = granular_scene({"kind": "single_particle", "material": "g", "height_m": 0.5e-3,
                             "speed_normal_m_per_s": -V0},
                            {"contact": {"contact_time_s": CONTACT_TIME, "restitution": e_target}},
@@ -84,8 +82,6 @@ def restitution_dt(fractions=RESTITUTION_LADDER, e_target: float = 0.5) -> Ladde
 
 def slip_to_roll(fraction: float) -> dict:
     """Slip-to-roll run of a sphere at time-step fraction ``fraction``: t*, rolling speed, overlap."""
-    from mps.granular.simulation import Simulation
-
     t_star = 2.0 * V0 / (7.0 * MU * G)
     scene = granular_scene({"kind": "single_particle", "material": "g", "speed_along_slope_m_per_s": V0},
                            {"contact": {"contact_time_s": CONTACT_TIME, "restitution": 0.5},
@@ -135,9 +131,6 @@ def slip_to_roll_dt(fractions=ROLL_LADDER) -> Ladder:
 
 def two_layer(diameter_m: float, *, rolling: bool) -> dict:
     """The 3-D rolling_check box with grains of ``diameter_m``: the layer figures at 0.2 s (0.1 s without)."""
-    from mps.granular.simulation import Simulation
-    from runout.scene.load import load_scene
-
     scene = load_scene("rolling_check").with_values({"materials.settled.diameter_m": diameter_m,
                                                       "materials.new.diameter_m": diameter_m,
                                                       "case.settle_time_s": 0.02,

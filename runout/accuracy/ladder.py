@@ -17,6 +17,7 @@ way; together they give the setting and the predicted wall time for a target err
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from typing import Sequence
 
@@ -231,8 +232,6 @@ def fit_power_law(h: Sequence[float], e: Sequence[float]) -> tuple[float, float]
 
 def best_of(func, repeats: int = 3) -> float:
     """Smallest wall time of ``repeats`` calls of ``func()`` (s): robust on a shared machine."""
-    import time
-
     best = math.inf
     for _ in range(max(1, repeats)):
         start = time.perf_counter()

@@ -27,7 +27,11 @@ import time
 
 import numpy as np
 
+from mps.fluid import analytic
 from runout.accuracy.ladder import Ladder, Rung
+from runout.adapters.mps.build import build_simulation
+from runout.adapters.mps.run import film_reference
+from runout.scene.load import load_scene, validate
 
 FILM_H = 0.02
 FILM_BINGHAM = {"yield_stress_pa": 1000.0, "plastic_viscosity_pa_s": 20.0, "yield_point_r": 0.01}
@@ -43,16 +47,12 @@ DAM_LADDER = (10, 20, 40)
 
 def mps_scene(case: dict, effects: dict, numerics: dict, fluid: dict | None = None):
     """A validated MPS scene (products off)."""
-    from runout.scene.load import validate
-
     return validate({"model": "mps", "case": case, "effects": effects, "numerics": numerics,
                      "fluid": fluid or {"density_kg_per_m3": 1000.0},
                      "output": {"figures": False, "frames": False, "snapshots": 0}})
 
 
 def _run(scene, t_end: float, callback=None):
-    from mps.scene import build_simulation
-
     start = time.perf_counter()
     sim, _ = build_simulation(scene)
     sim.run(t_end, callback)
@@ -70,8 +70,6 @@ def film_scene(ratio: float, t_end: float = 40.0, dt: float = 2.0):
 
 def film_error(ratio: float) -> tuple[float, float, dict]:
     """(L∞ error of u/u_surface, wall s, extras) of the unyielded film at h/l0 = ``ratio``."""
-    from mps.scene import film_reference
-
     scene = film_scene(ratio)
     sim, wall = _run(scene, scene.numerics.t_end_s)
     y, u = sim.particles.x[:sim.n_fluid, 1], sim.particles.u[:sim.n_fluid, 0]
@@ -125,8 +123,6 @@ def _poiseuille(ratio: float, dt: float, t_end: float):
 
 def poiseuille_spacing(ratios=POISEUILLE_LADDER) -> Ladder:
     """Particle-spacing ladder of the steady Poiseuille flow."""
-    from mps import analytic
-
     umax = FORCE * GAP ** 2 / (8 * NU)
     dt = 0.25 * GAP ** 2 / NU
     ladder = Ladder("mps", "poiseuille_spacing", "particle spacing, steady body-force Poiseuille flow",
@@ -143,8 +139,6 @@ def poiseuille_spacing(ratios=POISEUILLE_LADDER) -> Ladder:
 
 def poiseuille_dt(diffusion=DIFFUSION_LADDER, ratio: int = 20) -> Ladder:
     """Time-step ladder (diffusion numbers) of the transient Poiseuille flow, backward Euler."""
-    from mps import analytic
-
     l0 = GAP / ratio
     umax = FORCE * GAP ** 2 / (8 * NU)
     t_end = 0.32 * GAP ** 2 / NU
@@ -171,8 +165,6 @@ def poiseuille_dt(diffusion=DIFFUSION_LADDER, ratio: int = 20) -> Ladder:
 # -- dam break ---------------------------------------------------------------------------------------
 def dam_break_front(ratio: int, t_end: float = 0.34):
     """(T, Z, wall s, sim) of the 2-D dam break at a/l0 = ``ratio`` up to T = t_end sqrt(2g/a)."""
-    from runout.scene.load import load_scene
-
     scene = load_scene("dam_break").with_values({"numerics.l0_m": DAM_A / ratio, "numerics.t_end_s": t_end,
                                                  "output.figures": False, "output.frames": False,
                                                  "output.snapshots": 0})
@@ -185,8 +177,6 @@ def dam_break_front(ratio: int, t_end: float = 0.34):
 
 def dam_break_spacing(ratios=DAM_LADDER) -> Ladder:
     """Dam-break fronts at several spacings against the experiment and Koshizuka & Oka's MPS."""
-    from mps import analytic
-
     ladder = Ladder("mps", "dam_break_spacing", "particle spacing, 2-D dam-break front",
                     "spacing l0/a", "-", "max |Z - Z_MM| / Z_MM over 1 <= T <= 2.5",
                     "Martin & Moyce 1952 (experiment); does not converge to it", targets=())

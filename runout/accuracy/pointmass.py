@@ -36,7 +36,12 @@ from pathlib import Path
 
 import numpy as np
 
+from dem_terrains import Terrain
 from runout.accuracy.ladder import Ladder, Rung, best_of
+from runout.pointmass import layout as L
+from runout.pointmass.simulation import run_path
+from runout.scene.load import validate
+from runout.scene.terrain import analytic_surface_classes
 
 G = 9.81
 START = {"x_m": 10.0, "y_m": 100.0, "mass_kg": 1e5}
@@ -69,8 +74,6 @@ def closed_form_effects(mu=0.0, b=0.0, c=0.0, C=None, alpha_e=0.0) -> dict:
 
 def pointmass_scene(terrain: dict, effects: dict, start: dict, numerics: dict | None = None):
     """A validated point-mass scene from parts (no release: the start is given)."""
-    from runout.scene.load import validate
-
     return validate({"model": "pointmass", "terrain": terrain, "effects": effects, "start": start,
                      "numerics": numerics or {}})
 
@@ -92,8 +95,6 @@ def run_timed(scene, terrain=None, repeats: int = 5, batch: int = TIMING_BATCH):
     The time is the best of ``repeats`` calls of the serial kernel on ``batch`` copies of the member,
     divided by ``batch`` (what one member of an ensemble costs; compilation excluded).
     """
-    from runout.pointmass.simulation import run_path
-
     run = run_path(scene, terrain)
     rows = np.repeat(run.start.row()[None, :], batch, axis=0)
     wall = best_of(lambda: run.model.run(rows, record=False, parallel=False), repeats) / batch
@@ -104,15 +105,11 @@ TIMING = f"kernel time per member (best of several calls on {TIMING_BATCH} ident
 
 
 def _main_point(run):
-    from runout.pointmass import layout as L
-
     rec = run.point_records(0)
     return rec[:, L.R_T], rec[:, L.R_S], rec[:, L.R_V], rec[:, L.R_M]
 
 
 def _steps(run) -> int:
-    from runout.pointmass import layout as L
-
     return int(run.out[L.O_STEPS])
 
 
@@ -144,8 +141,6 @@ def rk4_bc_stop(dts=STOP_DT_LADDER, *, repeats: int = 5) -> Ladder:
                     "time step dt", "s", "|s - s_stop| (m)",
                     f"physics.md §2.4 closed form (s_stop = {s_stop:.4f} m, t_stop = {t_stop:.5f} s)", (3.5, 4.5),
                     targets=(1e-2, 1e-4, 1e-6), timing=TIMING)
-    from runout.pointmass import layout as L
-
     for dt in dts:
         run, wall = run_timed(pointmass_scene(plane(0.0, length_m=1000.0), closed_form_effects(mu=mu, b=b, c=c),
                                               {**START, "speed_mps": v0, "direction_deg": 0.0}, {"dt_s": dt}),
@@ -202,9 +197,6 @@ def dopri5_pcm(rtols=RTOL_LADDER, *, repeats: int = 5) -> Ladder:
 # -- terrain grid spacing ----------------------------------------------------------------------------
 def write_bowl_dem(directory: Path, spacing_m: float) -> Path:
     """The bowl of :data:`BOWL` gridded at ``spacing_m`` and written as a float64 GeoTIFF."""
-    from dem_terrains import Terrain
-    from runout.scene.terrain import analytic_surface_classes
-
     params = {k: v for k, v in BOWL.items() if k != "kind"}
     surface = analytic_surface_classes()["bowl"](**params, spacing_m=spacing_m)
     path = Path(directory) / f"bowl_{spacing_m:g}m.tif"
@@ -215,8 +207,6 @@ def write_bowl_dem(directory: Path, spacing_m: float) -> Path:
 def dem_spacing(spacings=SPACING_LADDER, *, dt_s: float = 0.002, repeats: int = 3,
                 workdir: str | Path | None = None) -> Ladder:
     """DEM grid-spacing ladder on the bowl against the analytic-terrain run (expected order 2 to 3)."""
-    from runout.pointmass import layout as L
-
     numerics = {"dt_s": dt_s, "t_max_s": 60.0}
     exact, exact_wall = run_timed(pointmass_scene({**BOWL, "spacing_m": 5.0}, DEM_EFFECTS, BOWL_START, numerics),
                                   repeats=repeats)

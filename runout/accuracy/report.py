@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 from typing import Sequence
 
@@ -82,8 +83,6 @@ def recommendation_lines(ladder: Ladder) -> list[str]:
 
 def print_ladder(ladder: Ladder, stream=None) -> None:
     """Print a ladder as a plain-text table with its order and recommendations."""
-    import sys
-
     out = stream or sys.stdout
     header, rows = rung_table(ladder)
     widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(header)]

@@ -16,22 +16,21 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import tempfile
+from pathlib import Path
+
+from runout.accuracy import effect_probes as P
+from runout.accuracy import pointmass as A
+from runout.pointmass.simulation import run_path
 
 _PROCESS: subprocess.Popen | None = None
 
 
 def compile_all() -> None:
     """Run one tiny scene per kernel combination the tests use (plain and counting builds)."""
-    from runout.accuracy import effect_probes as P
-    from runout.accuracy import pointmass as A
-    from runout.pointmass.simulation import run_path
-
     # plain builds: the closed-form set on the plane, friction + drag on the bowl (formula and DEM)
     run_path(A.pointmass_scene(A.plane(30.0), A.closed_form_effects(mu=0.2, c=1e-3), A.START, {"t_max_s": 1.0}))
     run_path(A.pointmass_scene({**A.BOWL, "spacing_m": 40.0}, A.DEM_EFFECTS, A.BOWL_START, {"t_max_s": 1.0}))
-    import tempfile
-    from pathlib import Path
-
     with tempfile.TemporaryDirectory() as tmp:
         dem = A.write_bowl_dem(Path(tmp), 40.0)
         run_path(A.pointmass_scene({"kind": "dem", "path": str(dem)}, A.DEM_EFFECTS, A.BOWL_START, {"t_max_s": 1.0}))

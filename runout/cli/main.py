@@ -19,6 +19,7 @@ import sys  # noqa: E402
 
 
 def _command_modules():
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.cli import commands
 
     mods = [importlib.import_module(f"runout.cli.commands.{info.name}")
@@ -36,6 +37,7 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="runout", description="Snow-avalanche simulation on gridded terrain: "
                      "point-mass runout, granular and MPS particle models.")
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout import __version__
 
     parser.add_argument("--version", action="version", version=f"runout {__version__}")
@@ -54,6 +56,7 @@ def main(argv: list[str] | None = None) -> int:
     if getattr(args, "_run", None) is None:
         parser.print_help()
         return 2
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.errors import InputError
 
     try:

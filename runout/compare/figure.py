@@ -11,6 +11,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from dem_terrains.figures import terrain_axes
 from runout.io.atomic import atomic_path
 from runout.pointmass import layout as L
 
@@ -87,7 +88,6 @@ def plot_terrain_overlay(path: Path, terrain, setup, snapshots, main: np.ndarray
         ax.set_xlabel("distance along the profile (m)")
         ax.set_ylabel("elevation (m)")
     else:
-        from dem_terrains.figures import terrain_axes
 
         terrain_axes(terrain, ax, colorbar=False)
         ax.plot(main[:, L.R_X], main[:, L.R_Y], color=PM_COLOUR, linewidth=1.5, label="point-mass path")

@@ -34,8 +34,15 @@ from pathlib import Path
 
 import numpy as np
 
+from mps.core.vtk_series import VtkSeries
+from runout.adapters.mps.build import build_simulation
+from runout.compare.figure import plot_series, plot_terrain_overlay
+from runout.compare.schema import validate_parts
 from runout.errors import InputError
+from runout.hazard.thalweg import Thalweg
+from runout.io.table import write_csv
 from runout.pointmass import layout as L
+from runout.pointmass.simulation import run_path
 
 COLUMNS = ("t_s", "pm_station_m", "pm_speed_mps", "pm_runout_m", "pm_front_station_m",
            "mps_centroid_station_m", "mps_front_station_m", "mps_centroid_speed_mps", "mps_max_speed_mps",
@@ -61,8 +68,6 @@ class StationLine:
     """
 
     def __init__(self, xy: np.ndarray, fallback_direction, extension_m: float):
-        from runout.hazard.thalweg import Thalweg
-
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
         keep = np.concatenate([[True], np.hypot(*np.diff(xy, axis=0).T) > 1e-9])
         xy = xy[keep]
@@ -93,12 +98,6 @@ def seeded_thickness(setup, l0: float) -> float:
 
 def run_compare(scene, out_dir, *, progress: bool = False) -> dict:
     """Run both models of a validated compare scene; write the products; return the summary figures."""
-    from mps.scene import build_simulation
-    from runout.compare.figure import plot_series, plot_terrain_overlay
-    from runout.compare.scene import validate_parts
-    from runout.io.table import write_csv
-    from runout.pointmass.simulation import run_path
-
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     pm_scene, mps_scene = validate_parts(scene.values, scene.source, scene.base_dir)
@@ -130,8 +129,6 @@ def run_compare(scene, out_dir, *, progress: bool = False) -> dict:
         sim.settle(num.settling_steps, num.settling_dt_s if num.settling_dt_s is not None else num.dt_max_s / 1000)
     frames = None
     if scene.output.frames:
-        from mps.io.vtk_series import VtkSeries
-
         frames = VtkSeries(out_dir, "mps_fluid")
     interval = scene.compare.sample_interval_s
     t_end = num.t_end_s

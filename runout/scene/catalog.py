@@ -1,19 +1,31 @@
 """Embedded default scenes shipped as package data.
 
-Scenes live as ``*.toml`` files in the packages listed in :data:`SCENE_PACKAGES`; the name of a scene
-is its file stem, unique across packages.
+A model's embedded scenes are the ``*.toml`` files of the package ``scenes`` next to the module that
+registers it (``runout.terrain_model`` -> ``runout.scenes``, ``runout.adapters.mps.model`` ->
+``runout.adapters.mps.scenes``; the model catalog is :func:`runout.models.model_modules`). The name of
+a scene is its file stem, unique across packages.
 """
 
 from __future__ import annotations
 
 import importlib
 import importlib.resources as resources
+import importlib.util
 import tomllib
 from dataclasses import dataclass
 
 from runout.errors import InputError
+from runout.models import model_modules
 
-SCENE_PACKAGES = ("runout.scenes", "mps.scenes", "mps.granular.scenes")
+
+def scene_packages() -> tuple[str, ...]:
+    """The packages that hold embedded scenes, in model-catalog order."""
+    found: list[str] = []
+    for module in model_modules().values():
+        package = module.rpartition(".")[0] + ".scenes"
+        if package not in found and importlib.util.find_spec(package) is not None:
+            found.append(package)
+    return tuple(found)
 
 
 @dataclass(frozen=True)
@@ -34,11 +46,8 @@ class EmbeddedScene:
 def embedded_scenes() -> dict[str, EmbeddedScene]:
     """All embedded scenes by name."""
     found: dict[str, EmbeddedScene] = {}
-    for package in SCENE_PACKAGES:
-        try:
-            importlib.import_module(package)
-        except ModuleNotFoundError:
-            continue
+    for package in scene_packages():
+        importlib.import_module(package)
         for entry in sorted(resources.files(package).iterdir(), key=lambda e: e.name):
             if entry.name.endswith(".toml"):
                 name = entry.name[:-5]

@@ -8,7 +8,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from runout.effects import EffectRegistry
-from runout.scene.schema import Boolean, Spec, String, Table
+from runout.schema import Boolean, Integer, Spec, String, Table
 
 OUTPUT = Table({
     "directory": String("output directory, relative to the working directory", default="runout-output"),
@@ -40,6 +40,4 @@ def scene_schema(model: str, effects: EffectRegistry, sections: Mapping[str, Spe
 
 
 def _seed() -> Spec:
-    from runout.scene.schema import Integer
-
     return Integer("seed of every random choice in the run", minimum=0, default=12345)

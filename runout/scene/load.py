@@ -14,8 +14,8 @@ from typing import Any
 from runout.errors import InputError
 from runout.models import ModelSpec, get_model
 from runout.scene.catalog import embedded_scenes
-from runout.scene.schema import Context, Section
 from runout.scene.toml_write import dumps
+from runout.schema import Context, Section
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,8 @@ thickness ``snow__release_depth`` on the terrain's nodes.
 
 from __future__ import annotations
 
-from runout.scene.schema import FilePath, Number, OneOf, Section, String, Table
+import dem_terrains
+from runout.schema import FilePath, Number, OneOf, Section, String, Table
 
 #: description and allowed range of every analytic-terrain parameter (shared by all kinds)
 PARAMETERS: dict[str, tuple[str, dict]] = {
@@ -32,6 +33,7 @@ PARAMETERS: dict[str, tuple[str, dict]] = {
 
 def _analytic_table(cls) -> Table:
     """Scene table of an analytic surface, built from its constructor (keys, defaults) and PARAMETERS."""
+    # lazy for start-up speed: inspect, dem_terrains load only when this runs
     import inspect
 
     fields = {}
@@ -49,8 +51,6 @@ def _analytic_table(cls) -> Table:
 
 def analytic_surface_classes() -> dict[str, type]:
     """Scene ``kind`` -> analytic surface class of :mod:`dem_terrains`."""
-    import dem_terrains
-
     return {"flat": dem_terrains.Flat, "inclined_plane": dem_terrains.InclinedPlane,
             "parabolic_valley": dem_terrains.ParabolicValley, "parabola": dem_terrains.Parabola,
             "hockey_stick": dem_terrains.HockeyStick, "bowl": dem_terrains.Bowl}
@@ -115,8 +115,6 @@ def release_spec(optional: bool = False) -> OneOf:
 
 def build_terrain(section: Section):
     """The :class:`dem_terrains.Terrain` a validated ``[terrain]`` section describes."""
-    import dem_terrains
-
     params = {k: v for k, v in section.items() if k != "kind" and v is not None}
     if section.kind == "dem":
         return dem_terrains.read_dem(params["path"], resample_to_m=params.get("resample_to_m"))
@@ -125,6 +123,7 @@ def build_terrain(section: Section):
 
 def build_release(terrain, section: Section):
     """Put ``snow__release_depth`` on the terrain's grid; return the field (m at nodes)."""
+    # lazy for start-up speed: rasterio loads when a release is built, not when a scene is validated
     from dem_terrains import release
 
     builders = {"point": release.release_point, "rectangle": release.release_rectangle,

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 
-
 from runout.accuracy import mps as P
 
 

@@ -4,14 +4,13 @@ import math
 
 import numpy as np
 import pytest
+from cmp_scenes import small_scene, write_plane_dem
 
 from runout.cli.main import main
 from runout.compare.study import COLUMNS, equivalent_drag
 from runout.errors import InputError
 from runout.io.table import read_csv
 from runout.scene.load import validate
-
-from cmp_scenes import small_scene, write_plane_dem
 
 
 def test_equivalent_drag_of_a_film():

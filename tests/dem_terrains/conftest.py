@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import shapefile
 import rasterio
+import shapefile
 from affine import Affine
 from rasterio.crs import CRS
 

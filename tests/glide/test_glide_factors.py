@@ -4,8 +4,8 @@ import math
 
 import pytest
 
-from mps.glide.factors import FORMS, glide_creep_factors
 from runout.errors import InputError
+from runout.glide.factors import FORMS, glide_creep_factors
 
 EXACT = (47 / 4800, 16 / 4800, 15 / 4800)
 

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from mps.glide.paper import paper_row_check
-from mps.glide.regression import PAPER_FORMULA, PAPER_FORMULA_ROUNDED, LinearFormula, ols, viscosity_from_factors
 from runout.errors import InputError
+from runout.glide.paper import paper_row_check
+from runout.glide.regression import PAPER_FORMULA, PAPER_FORMULA_ROUNDED, LinearFormula, ols, viscosity_from_factors
 
 # a hand-checked data set: orthogonal, centred regressors, 6 observations, 3 coefficients (3 residual df)
 X_HAND = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1], [0, 0], [0, 0]], dtype=float)

@@ -4,10 +4,10 @@ scaling, stiff viscosity, the study pipeline, sensitivity and calibration."""
 import numpy as np
 import pytest
 
-from mps.analytic import film_velocity
-from mps.glide.calibrate import calibrate
-from mps.glide.study import GlideSetup, check_mu_values, run_glide, run_study, sensitivity
+from mps.fluid.analytic import film_velocity
 from runout.errors import InputError
+from runout.glide.calibrate import calibrate
+from runout.glide.study import GlideSetup, check_mu_values, run_glide, run_study, sensitivity
 
 COARSE = {"numerics.l0_m": 0.002, "numerics.dt_max_s": 4.0}
 G_PARAMS = dict(thickness=0.012, density=350.0, slope_deg=30.0)
@@ -128,7 +128,7 @@ def test_calibration_recovers_known_parameters():
 def test_three_d_smoke(tmp_path):
     """The full 3-D box (l0 = 2 mm, ~1.4e4 particles): one settling step and one 4 s step, finite,
     gliding down the slope; its figures show the centre slice."""
-    from mps.glide.figures import block_figure, tracer_figure
+    from runout.glide.figures import block_figure, tracer_figure
 
     setup = GlideSetup(scene="glide_box_3d", overrides={"numerics.t_end_s": 4.0, "numerics.settling_steps": 1})
     run = run_glide(setup.scene_for(250.0))
@@ -147,7 +147,7 @@ def test_scene_must_be_a_glide_box():
 def test_column_reading_at_surface_and_bed():
     """A column with the film's quadratic displacement profile is read exactly at the bed and the surface;
     'particles' reads the outermost particles, l0/2 inside."""
-    from mps.glide.study import column_displacements
+    from runout.glide.study import column_displacements
 
     l0, h = 0.001, 0.012
     y = (np.arange(12) + 0.5) * l0
@@ -183,7 +183,7 @@ def test_surface_reading_converges_faster_with_resolution():
 def test_resumed_study_equals_the_uninterrupted_one(tmp_path, monkeypatch):
     """Each finished run is saved; a resumed study loads those and runs only the missing one, and its
     Table 2 and regression equal the uninterrupted study's exactly."""
-    import mps.glide.study as study_module
+    import runout.glide.study as study_module
 
     mus = (250.0, 500.0, 1000.0, 1500.0)
     setup = coarse(60.0)

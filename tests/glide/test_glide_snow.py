@@ -2,8 +2,8 @@
 
 import pytest
 
-from mps.glide.snow import ICE_DENSITY, REQUIRED, load_snow_table, parse_snow_table
 from runout.errors import InputError
+from runout.glide.snow import ICE_DENSITY, REQUIRED, load_snow_table, parse_snow_table
 
 HEADER = "snow_type,density_kg_per_m3,shear_strength_pa,tensile_strength_pa,hand_hardness_index,source\n"
 

@@ -6,12 +6,11 @@ import math
 
 import numpy as np
 import pytest
+from granular_helpers import friction_effects, granular_scene
 from scipy.integrate import solve_ivp
 
 from mps.granular import materials as M
-from mps.granular.simulation import Simulation
-
-from granular_helpers import friction_effects, granular_scene
+from runout.adapters.granular.simulation import Simulation
 
 
 def clipped_restitution_ode(e_target: float) -> float:

@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import pytest
-
-from mps.granular.simulation import Simulation
-
 from granular_helpers import friction_effects, granular_scene
+
+from runout.adapters.granular.simulation import Simulation
 
 
 def collapse(fraction: float, *, rolling=True, t_end=0.1):

@@ -12,10 +12,9 @@ import math
 
 import numpy as np
 import pytest
-
-from mps.granular.simulation import Simulation
-
 from granular_helpers import friction_effects, granular_scene
+
+from runout.adapters.granular.simulation import Simulation
 
 G = 9.81
 V0 = 0.1

@@ -8,14 +8,13 @@ import json
 import numpy as np
 import pytest
 
+from mps.core.vtk_series import read_pvd
+from runout.adapters.granular.model import run
 from runout.errors import InputError
 from runout.io.table import read_csv
 from runout.models import RunOptions
 from runout.scene.catalog import embedded_scenes
 from runout.scene.load import load_scene, validate
-
-from mps.granular.scene import run
-from mps.io.vtk_series import read_pvd
 
 BASE = {
     "model": "granular",
@@ -176,7 +175,7 @@ def test_resume_refuses_another_scene(tmp_path):
 def test_paper_box_geometry_in_the_2d_slice():
     """Fig. 7 in 2-D: settled snow 47.34 x 10 mm, new snow 14.23 x 11 mm on its upper end, 1 mm disks at
     solid fraction 0.8; walls: floor, back wall, tray floor and tray walls; moulds until t = 0."""
-    from mps.granular.simulation import Simulation
+    from runout.adapters.granular.simulation import Simulation
 
     scene = load_scene("rolling_check").with_values({"numerics.dimension": 2})
     sim = Simulation(scene)

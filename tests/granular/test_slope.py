@@ -4,13 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from runout.scene.load import load_scene
+from granular_helpers import friction_effects, granular_scene
 
 from mps.granular.measure import repose_angle
-from mps.granular.simulation import Simulation
-
-from granular_helpers import friction_effects, granular_scene
+from runout.adapters.granular.simulation import Simulation
+from runout.scene.load import load_scene
 
 
 def test_rolling_resistance_keeps_the_settled_layer_on_the_slope():

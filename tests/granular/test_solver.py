@@ -5,17 +5,16 @@ from __future__ import annotations
 import numba
 import numpy as np
 import pytest
+from granular_helpers import friction_effects, granular_scene
 from numba import njit
 
 from mps.granular import laws as L
 from mps.granular import materials as M
 from mps.granular.contact import contact_response
 from mps.granular.contact_list import ContactList
-from mps.granular.simulation import Simulation
 from mps.granular.solver import GranularSolver
 from mps.granular.walls import WallSet
-
-from granular_helpers import friction_effects, granular_scene
+from runout.adapters.granular.simulation import Simulation
 
 ROLL = {"shape_beta": 0.5, "critical_angle_zeta": 1.0}
 
@@ -186,8 +185,8 @@ def test_contact_history_follows_the_pair_through_a_rebuild():
 
 
 def test_neighbour_list_state_round_trip():
-    """mps.neighbors.NeighborList.get_state/set_state: a restored list decides rebuilds identically."""
-    from mps.neighbors import NeighborList
+    """mps.core.neighbors.NeighborList.get_state/set_state: a restored list decides rebuilds identically."""
+    from mps.core.neighbors import NeighborList
 
     rng = np.random.default_rng(4)
     x = rng.uniform(0, 1e-2, (200, 3))
@@ -206,7 +205,7 @@ def test_neighbour_list_state_round_trip():
 
 
 def test_half_neighbour_lists_are_the_full_lists_without_j_below_i():
-    from mps.neighbors import neighbor_csr
+    from mps.core.neighbors import neighbor_csr
 
     rng = np.random.default_rng(5)
     for dim in (2, 3):

@@ -7,9 +7,8 @@ import math
 import numpy as np
 import pytest
 
+from runout.adapters.granular.simulation import Simulation
 from runout.scene.load import load_scene, validate
-
-from mps.granular.simulation import Simulation
 
 
 def test_grains_slide_down_an_inclined_terrain_at_the_coulomb_rate():

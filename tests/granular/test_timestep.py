@@ -5,12 +5,11 @@ from __future__ import annotations
 import math
 
 import pytest
+from granular_helpers import friction_effects, granular_scene
 
 from mps.granular import materials as M
-from mps.granular.effects import EFFECTS, fill_table, modes
 from mps.granular.timestep import choose_time_step
-
-from granular_helpers import friction_effects, granular_scene
+from runout.adapters.granular.effects import EFFECTS, fill_table, modes
 
 
 def table_for(effects: dict, dimension=3):

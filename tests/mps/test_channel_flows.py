@@ -11,10 +11,10 @@ Gap L = 20 l0, nu = 1e-3 m^2/s. Two checks per case, with the L-infinity error o
 
 import numpy as np
 import pytest
-
 from mps_scenes import scene_dict
-from mps import analytic
-from mps.scene import build_simulation
+
+from mps.fluid import analytic
+from runout.adapters.mps.build import build_simulation
 from runout.scene.load import validate
 
 L0 = 1e-3

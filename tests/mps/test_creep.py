@@ -8,7 +8,8 @@ as the time step decreases (the step is limited by accuracy, not by the Courant 
 import numpy as np
 import pytest
 
-from mps.scene import build_simulation, tracer_displacements
+from mps.fluid.measure import tracer_displacements
+from runout.adapters.mps.build import build_simulation
 from runout.scene.load import load_scene
 
 L0 = 0.002

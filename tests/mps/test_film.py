@@ -1,14 +1,15 @@
 """Bingham films on a 30 degree incline (benchmarks.md): bi-viscosity profiles with Navier slip, arrest.
 
 h = 20 l0 (l0 = 1 mm), rho = 1000 kg/m^3, G = rho g sin(theta) = 4905 Pa/m; the references are the exact
-steady profiles of the discrete laws (:func:`mps.analytic.film_velocity`).
+steady profiles of the discrete laws (:func:`mps.fluid.analytic.film_velocity`).
 """
 
 import numpy as np
 import pytest
-
 from mps_scenes import scene_dict
-from mps.scene import build_simulation, film_reference
+
+from runout.adapters.mps.build import build_simulation
+from runout.adapters.mps.run import film_reference
 from runout.scene.load import load_scene, validate
 
 H, L0 = 0.02, 1e-3

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from mps.scene import build_simulation
+from runout.adapters.mps.build import build_simulation
 from runout.scene.load import load_scene
 
 pytest.importorskip("dem_terrains")

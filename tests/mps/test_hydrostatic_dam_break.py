@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
-
 from mps_scenes import scene_dict
-from mps import analytic
-from mps.scene import build_simulation
+
+from mps.fluid import analytic
+from runout.adapters.mps.build import build_simulation
 from runout.scene.load import load_scene, validate
 
 WATER = {"density_kg_per_m3": 1000.0, "viscosity_pa_s": 1e-3}

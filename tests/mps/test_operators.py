@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from mps import operators as ops
-from mps.geometry import lattice_points
-from mps.neighbors import neighbor_csr
-from mps.particles import DUMMY, FLUID, WALL
-from mps.weights import LatticeConstants, lattice_sums
+from mps.core.neighbors import neighbor_csr
+from mps.fluid import operators as ops
+from mps.fluid.geometry import lattice_points
+from mps.fluid.particles import DUMMY, FLUID, WALL
+from mps.fluid.weights import LatticeConstants, lattice_sums
 
 NOPER = np.zeros(3, dtype=np.bool_)
 BOX = np.ones(3)
@@ -111,8 +111,8 @@ def test_corrected_velocity_gradient_exact_for_linear_fields_in_a_disordered_clo
 
 def test_wall_ghosts_make_the_gradient_exact_for_a_wall_bounded_shear():
     """u = s y above a no-slip wall at y = 0: the ghost velocities reproduce du/dy = s at the first layers."""
-    from mps.geometry import box_walls, fluid_block, wall_layers
-    from mps.particles import ParticleArrays
+    from mps.fluid.geometry import box_walls, fluid_block, wall_layers
+    from mps.fluid.particles import ParticleArrays
 
     l0 = 1.0
     k = LatticeConstants.build(2, l0)

@@ -4,10 +4,11 @@ import json
 
 import numpy as np
 import pytest
-
 from mps_scenes import scene_dict
-from mps import stages
-from mps.scene import COLUMNS, build_simulation
+
+from mps.fluid import stages
+from runout.adapters.mps.build import build_simulation
+from runout.adapters.mps.run import COLUMNS
 from runout.errors import InputError
 from runout.io.table import read_csv
 from runout.models import RunOptions
@@ -15,7 +16,7 @@ from runout.run import run_scene
 from runout.scene.catalog import embedded_scenes
 from runout.scene.load import load_scene, validate
 
-MPS_SCENES = sorted(name for name, s in embedded_scenes().items() if s.package == "mps.scenes")
+MPS_SCENES = sorted(name for name, s in embedded_scenes().items() if s.package == "runout.adapters.mps.scenes")
 
 
 def test_embedded_scenes_validate_and_build():
@@ -44,7 +45,7 @@ def test_products_of_a_run(tmp_path):
     assert tuple(header) == COLUMNS
     assert len(rows) == summary["steps"] == 10
     assert float(rows[-1][0]) == pytest.approx(0.05)
-    from mps.io.vtk_series import read_pvd
+    from mps.core.vtk_series import read_pvd
 
     frames = read_pvd(out / "fluid.pvd")
     assert [round(t, 6) for t, _ in frames] == [0.0, 0.01, 0.02, 0.03, 0.04, 0.05]

@@ -5,11 +5,11 @@ import itertools
 import numpy as np
 import pytest
 
-from mps.config import SolverConfig
-from mps.effects import BuildContext, build_stages, effects_from_dict
-from mps.geometry import fluid_block
-from mps.solver import Simulation
-from mps.weights import LatticeConstants
+from mps.fluid.config import SolverConfig
+from mps.fluid.geometry import fluid_block
+from mps.fluid.solver import Simulation
+from mps.fluid.weights import LatticeConstants
+from runout.adapters.mps.effects import BuildContext, build_stages, effects_from_dict
 
 N = 16
 L0 = 1e-3

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from mps.neighbors import NeighborList, neighbor_csr
+from mps.core.neighbors import NeighborList, neighbor_csr
 
 
 def brute(points, radius, periodic_length=None):

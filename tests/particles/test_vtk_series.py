@@ -3,7 +3,7 @@
 import numpy as np
 import pyvista as pv
 
-from mps.io.vtk_series import VtkSeries, read_pvd
+from mps.core.vtk_series import VtkSeries, read_pvd
 
 
 def test_series_writes_frames_and_pvd(tmp_path):

@@ -9,8 +9,8 @@ from runout.errors import InputError
 from runout.scene.catalog import embedded_scenes
 from runout.scene.load import load_scene, validate
 from runout.scene.overrides import parse_overrides
-from runout.scene.schema import Context, Number, Table
 from runout.scene.toml_write import dumps
+from runout.schema import Context, Number, Table
 
 
 def make_registry(name):

@@ -3,8 +3,7 @@
 import pytest
 
 from runout.errors import InputError
-from runout.scene.schema import (Array, Boolean, Context, FilePath, Integer, Number, OneOf, Section,
-                                 String, Table)
+from runout.schema import Array, Boolean, Context, FilePath, Integer, Number, OneOf, Section, String, Table
 
 CTX = Context(source="s.toml")
 

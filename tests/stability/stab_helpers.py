@@ -90,8 +90,8 @@ def potential_energy(sim) -> float:
 def volume_strain(sim) -> float:
     """Mean :math:`n_i/n_0 - 1` of the fluid particles with a full neighbourhood (the bulk's volumetric
     strain: MPS holds the particle number density at :math:`n_0`)."""
-    from mps import operators as ops
-    from mps.neighbors import neighbor_csr
+    from mps.core.neighbors import neighbor_csr
+    from mps.fluid import operators as ops
 
     c, p, d = sim.config, sim.particles, sim.config.dim
     indptr, indices = neighbor_csr(p.x, c.consts.re_n * (1 + 1e-9), periodic=list(c.per[:d]),

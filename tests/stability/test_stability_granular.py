@@ -19,12 +19,12 @@ import pytest
 from scipy.spatial import cKDTree
 
 from mps.granular import materials as M
-from mps.granular.effects import law_names
 from mps.granular.particles import ParticleArrays
-from mps.granular.simulation import Simulation
 from mps.granular.solver import GranularSolver
 from mps.granular.timestep import choose_time_step
 from mps.granular.walls import WallSet
+from runout.adapters.granular.effects import law_names
+from runout.adapters.granular.simulation import Simulation
 from runout.errors import InputError, SimulationError
 from runout.scene.load import validate
 

@@ -11,12 +11,13 @@ import numpy as np
 import pytest
 from stab_helpers import StepLog, mps_scene, volume_strain, write_dem
 
-from mps.analytic import film_velocity
-from mps.scene import build_simulation, tracer_displacements
+from mps.fluid.analytic import film_velocity
+from mps.fluid.measure import tracer_displacements
+from runout.adapters.mps.build import build_simulation
 from runout.errors import SimulationError
 from runout.scene.load import load_scene
 
-#: the steps may exceed the Courant number by the guard's 5 % (mps.solver.STEP_GUARD): growth within a step
+#: the steps may exceed the Courant number by the guard's 5 % (mps.fluid.solver.STEP_GUARD): growth within a step
 COURANT_USED = 0.2 * 1.05
 
 
@@ -89,7 +90,7 @@ def test_a_diverged_state_stops_the_run_with_a_reason():
     sim.mu[3] = np.nan   # a NaN that every step makes again: shorter retries cannot help
     with pytest.raises(SimulationError, match=r"MPS run diverged: non-finite fluid velocity after step 2 "):
         sim.step()
-    assert sim.totals["step_retries"] == 30  # mps.solver.MAX_STEP_RETRIES shorter tries first
+    assert sim.totals["step_retries"] == 30  # mps.fluid.solver.MAX_STEP_RETRIES shorter tries first
 
 
 def dam_break(dt_max: float):

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 import pytest
-from stab_helpers import G, VALLEY, pm_effects, pm_run, pm_scene, write_dem
+from stab_helpers import VALLEY, G, pm_effects, pm_run, pm_scene, write_dem
 
 from runout.pointmass import layout as L
 

@@ -14,9 +14,9 @@ ORDER = 50
 BENCHMARKS = {
     "terrain": "dem_terrains.bench:run_benchmark",
     "pointmass": "runout.pointmass.bench:run_benchmark",
-    "mps": "mps.bench:run_benchmark",
-    "granular": "mps.granular.bench:run_benchmark",
-    "glide": "mps.glide.bench:run_benchmark",
+    "mps": "runout.adapters.mps.bench:run_benchmark",
+    "granular": "runout.adapters.granular.bench:run_benchmark",
+    "glide": "runout.glide.bench:run_benchmark",
     "accuracy": "runout.accuracy.bench:run_benchmark",
     "effects": "runout.accuracy.effects_bench:run_benchmark",
 }
@@ -31,6 +31,7 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     import importlib
     from pathlib import Path
 
@@ -44,6 +45,7 @@ def run(args) -> int:
     args.out = Path(args.out) if args.out else None
     figures = getattr(module, func)(args)
     if args.out is not None:
+        # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
         from runout.run import write_json
 
         write_json(args.out / f"bench_{args.name}.json", figures)

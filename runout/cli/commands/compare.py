@@ -23,6 +23,7 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.errors import InputError
     from runout.run import run_scene
     from runout.scene.load import load_scene

@@ -20,6 +20,7 @@ ORDER = 30
 
 
 def configure(parser) -> None:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     import argparse
 
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
@@ -62,6 +63,7 @@ def configure(parser) -> None:
 
 def parse_list(text: str, option: str, *, minimum_count: int = 0) -> tuple:
     """``"250,500"`` -> ``(250.0, 500.0)``; one-line errors naming the option."""
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.errors import InputError
 
     items = [t.strip() for t in str(text).split(",") if t.strip()]
@@ -80,12 +82,13 @@ def parse_list(text: str, option: str, *, minimum_count: int = 0) -> tuple:
 
 
 def _options(args):
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from pathlib import Path
 
-    from mps.glide.snow import DEFAULT_SNOW_TYPE
-    from mps.glide.study import PAPER_MU_P, PAPER_ROW, GlideSetup
-    from mps.glide.workflow import WorkflowOptions
     from runout.errors import InputError
+    from runout.glide.snow import DEFAULT_SNOW_TYPE
+    from runout.glide.study import PAPER_MU_P, PAPER_ROW, GlideSetup
+    from runout.glide.workflow import WorkflowOptions
     from runout.scene.overrides import parse_overrides
 
     for name, value in (("--density", args.density), ("--beta", args.beta)):
@@ -119,23 +122,27 @@ def _print_inverse(inv: dict) -> None:
 
 
 def run(args) -> int:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.errors import InputError
 
     if args.from_dir is not None and args.inverse is None:
         raise InputError("--from DIR is only used with --inverse N K")
     if args.inverse is not None and args.from_dir is not None:
+        # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
         from pathlib import Path
 
-        from mps.glide.workflow import inverse_from_directory
+        from runout.glide.workflow import inverse_from_directory
 
         _print_inverse(inverse_from_directory(args.inverse[0], args.inverse[1], Path(args.from_dir)))
         return 0
     opts = _options(args)
     if args.inverse is not None:  # validate before the runs, not after them
-        from mps.glide.regression import PAPER_FORMULA, viscosity_from_factors
+        # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
+        from runout.glide.regression import PAPER_FORMULA, viscosity_from_factors
 
         viscosity_from_factors(args.inverse[0], args.inverse[1], PAPER_FORMULA)
-    from mps.glide.workflow import run_workflow
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
+    from runout.glide.workflow import run_workflow
 
     summary = run_workflow(opts)
     print("Table 2")

@@ -13,6 +13,7 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.errors import InputError
     from runout.scene.catalog import embedded_scene, embedded_scenes
 

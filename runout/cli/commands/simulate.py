@@ -26,6 +26,7 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.run import run_scene
     from runout.scene.load import load_scene
     from runout.scene.overrides import parse_overrides
@@ -36,6 +37,7 @@ def run(args) -> int:
     out = args.resume if args.resume is not None else args.out
     summary, out_dir = run_scene(scene, out_dir=out, resume=args.resume is not None,
                                  progress=not args.no_progress)
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.run import print_summary
 
     print_summary(summary, out_dir)

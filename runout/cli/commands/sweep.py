@@ -25,11 +25,13 @@ def configure(parser) -> None:
 def _client(args):
     if args.scheduler is None and args.workers is None:
         return None, None
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.errors import InputError
 
     if args.scheduler is not None and args.workers is not None:
         raise InputError("--scheduler and --workers exclude each other (a scheduler has its own workers)")
     try:
+        # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
         from distributed import Client, LocalCluster
     except ImportError:
         option = "--scheduler" if args.scheduler is not None else "--workers"
@@ -45,6 +47,7 @@ def _client(args):
 
 
 def run(args) -> int:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from pathlib import Path
 
     from runout.pointmass.sweep import load_sweep, run_sweep

@@ -19,6 +19,7 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.errors import InputError
     from runout.models import model_output_dir
     from runout.run import print_summary, write_json

@@ -1,0 +1,267 @@
+r"""Sparse symmetric positive definite solves: numba CG with a Jacobi preconditioner, and CG
+preconditioned by a pyamg smoothed-aggregation hierarchy that is reused while it converges well.
+
+The numba CG runs serially (deterministic sums, no thread start-up cost on small systems); pyamg
+and scipy are serial too, so solves are bitwise independent of the number of threads.
+
+Conjugate gradients (Hestenes & Stiefel 1952), preconditioned:
+
+.. math::
+
+    r_0 = b - A x_0,\; z_0 = M^{-1} r_0,\; p_0 = z_0;\quad
+    \alpha_k = \frac{r_k^T z_k}{p_k^T A p_k},\; x_{k+1} = x_k + \alpha_k p_k,\;
+    r_{k+1} = r_k - \alpha_k A p_k,\; \beta_k = \frac{r_{k+1}^T z_{k+1}}{r_k^T z_k}
+
+stopped when :math:`\|r_k\| \le \mathrm{tol}\,\|b\|`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from dem_terrains.errors import SimulationError
+
+
+@njit(cache=True)
+def spmv(indptr, indices, data, v, out):
+    """``out = A v`` for a CSR matrix."""
+    n = len(indptr) - 1
+    for i in range(n):
+        total = 0.0
+        for s in range(indptr[i], indptr[i + 1]):
+            total += data[s] * v[indices[s]]
+        out[i] = total
+
+
+@njit(cache=True)
+def dot(a, b):
+    """Dot product in index order."""
+    acc = 0.0
+    for i in range(a.shape[0]):
+        acc += a[i] * b[i]
+    return acc
+
+
+@njit(cache=True)
+def cg_jacobi(indptr, indices, data, b, x, tol, maxiter):
+    """Jacobi-preconditioned CG on CSR ``A``; ``x`` holds the start and receives the solution.
+
+    Serial on purpose: the systems it serves are small (larger ones go to AMG), where the start-up
+    of parallel regions on a loaded 2-core machine costs more than the loop, and a serial sum is
+    deterministic.
+
+    Returns
+    -------
+    iterations : int
+    relative_residual : float
+        :math:`\\|r\\|/\\|b\\|` at exit (0 when b = 0).
+    """
+    n = b.shape[0]
+    dinv = np.empty(n)
+    for i in range(n):
+        d = 0.0
+        for s in range(indptr[i], indptr[i + 1]):
+            if indices[s] == i:
+                d += data[s]
+        dinv[i] = 1.0 / d if d > 0.0 else 1.0
+    bnorm2 = dot(b, b)
+    if bnorm2 == 0.0:
+        x[:] = 0.0
+        return 0, 0.0
+    r = np.empty(n)
+    z = np.empty(n)
+    ap = np.empty(n)
+    spmv(indptr, indices, data, x, ap)
+    rz = 0.0
+    rr = 0.0
+    for i in range(n):
+        r[i] = b[i] - ap[i]
+        z[i] = dinv[i] * r[i]
+        rz += r[i] * z[i]
+        rr += r[i] * r[i]
+    p = z.copy()
+    target = tol * tol * bnorm2
+    it = 0
+    while rr > target and it < maxiter:
+        pap = 0.0
+        for i in range(n):
+            total = 0.0
+            for s in range(indptr[i], indptr[i + 1]):
+                total += data[s] * p[indices[s]]
+            ap[i] = total
+            pap += p[i] * total
+        if pap <= 0.0:
+            break
+        alpha = rz / pap
+        rz_new = 0.0
+        rr = 0.0
+        for i in range(n):
+            x[i] += alpha * p[i]
+            r[i] -= alpha * ap[i]
+            z[i] = dinv[i] * r[i]
+            rz_new += r[i] * z[i]
+            rr += r[i] * r[i]
+        beta = rz_new / rz
+        for i in range(n):
+            p[i] = z[i] + beta * p[i]
+        rz = rz_new
+        it += 1
+    return it, np.sqrt(rr / bnorm2)
+
+
+@dataclass
+class SolveStats:
+    """Outcome of one linear solve."""
+
+    iterations: int
+    residual: float
+    method: str
+    rebuilt: bool = False
+
+
+class SPDSolver:
+    """CG with Jacobi for small systems, CG + smoothed-aggregation AMG (pyamg) for large ones.
+
+    The AMG hierarchy is built from the matrix of the step it is first needed and reused as the
+    preconditioner of later matrices of the same size while the iteration count stays within
+    ``reuse_factor`` times (+2) the count right after the build; otherwise it is rebuilt at the next
+    solve, and also when the size changes or when :meth:`reset` is called (the solver does that at checkpoint steps so that a resumed
+    run sees the same hierarchy as the uninterrupted one).
+
+    Parameters
+    ----------
+    name : str
+        For messages.
+    tol : float
+        Relative residual tolerance.
+    maxiter : int
+    method : {"auto", "cg", "amg"}
+    amg_threshold : int
+        ``auto`` uses AMG from this many unknowns on.
+    reuse_factor : float
+    """
+
+    def __init__(self, name: str, tol: float, maxiter: int, method: str = "auto",
+                 amg_threshold: int = 20000, reuse_factor: float = 1.5):
+        self.name = name
+        self.tol = float(tol)
+        self.maxiter = int(maxiter)
+        self.method = method
+        self.amg_threshold = int(amg_threshold)
+        self.reuse_factor = float(reuse_factor)
+        self._ml = None
+        self._ml_size = -1
+        self._ml_iterations = 0
+        self._stale = False
+        self.builds = 0
+
+    def reset(self) -> None:
+        """Forget the AMG hierarchy (rebuilt at the next AMG solve)."""
+        self._ml = None
+        self._ml_size = -1
+
+    def uses_amg(self, n: int) -> bool:
+        return self.method == "amg" or (self.method == "auto" and n >= self.amg_threshold)
+
+    def solve(self, indptr, indices, data, b, x) -> SolveStats:
+        """Solve ``A x = b`` in place of ``x`` (its content is the warm start)."""
+        n = len(b)
+        if n == 0:
+            return SolveStats(0, 0.0, "none")
+        if not self.uses_amg(n):
+            it, res = cg_jacobi(indptr, indices, data, b, x, self.tol, self.maxiter)
+            stats = SolveStats(int(it), float(res), "cg")
+        else:
+            stats = self._solve_amg(indptr, indices, data, b, x)
+        if not np.isfinite(stats.residual) or stats.residual > max(1e3 * self.tol, 1e-3):
+            raise SimulationError(f"{self.name} solve did not converge: relative residual "
+                                  f"{stats.residual:.3g} after {stats.iterations} iterations "
+                                  f"({stats.method}); reduce the time step")
+        return stats
+
+    def _solve_amg(self, indptr, indices, data, b, x) -> SolveStats:
+        n = len(b)
+        rebuilt = False
+        if self._ml is None or self._ml_size != n or self._stale:
+            self._ml = _Hierarchy(indptr, indices, data, n)
+            self._ml_size = n
+            self._stale = False
+            self.builds += 1
+            rebuilt = True
+        it, res = _amg_pcg(self._ml, indptr, indices, data, b, x, self.tol, self.maxiter)
+        if rebuilt:
+            self._ml_iterations = it
+        elif it > self.reuse_factor * self._ml_iterations + 2:
+            self._stale = True  # rebuilt at the next solve
+        return SolveStats(int(it), float(res), "amg", rebuilt)
+
+
+#: prolongation smoothing of the aggregation hierarchy (pyamg's ``smooth`` argument)
+SMOOTH = ("energy", {"degree": 1})
+
+
+class _Hierarchy:
+    """A pyamg smoothed-aggregation hierarchy applied as one symmetric V-cycle (own loop: the
+    Python overhead of ``aspreconditioner`` doubled the cost of a cycle)."""
+
+    def __init__(self, indptr, indices, data, n):
+        # lazy for start-up speed: pyamg, scipy load only when this runs
+        import pyamg
+        import scipy.sparse as sp
+
+        matrix = sp.csr_matrix((data.copy(), indices.copy(), indptr.copy()), shape=(n, n))
+        ml = pyamg.smoothed_aggregation_solver(matrix, symmetry="symmetric", max_coarse=500,
+                                               smooth=SMOOTH)
+        self.levels = ml.levels
+        self.coarse = np.linalg.pinv(ml.levels[-1].A.toarray())
+
+    def apply(self, b: np.ndarray, level: int = 0) -> np.ndarray:
+        # lazy for start-up speed: pyamg loads only when this runs
+        from pyamg.relaxation.relaxation import gauss_seidel
+
+        if level == len(self.levels) - 1:
+            return self.coarse @ b
+        lv = self.levels[level]
+        x = np.zeros_like(b)
+        gauss_seidel(lv.A, x, b, iterations=1, sweep="symmetric")
+        x += lv.P @ self.apply(lv.R @ (b - lv.A @ x), level + 1)
+        gauss_seidel(lv.A, x, b, iterations=1, sweep="symmetric")
+        return x
+
+
+def _amg_pcg(ml: _Hierarchy, indptr, indices, data, b, x, tol: float, maxiter: int):
+    """CG preconditioned by one V-cycle of ``ml`` (which may come from an earlier matrix)."""
+    bnorm = np.sqrt(dot(b, b))
+    if bnorm == 0.0:
+        x[:] = 0.0
+        return 0, 0.0
+    ap = np.empty_like(b)
+    spmv(indptr, indices, data, x, ap)
+    r = b - ap
+    rnorm = np.sqrt(dot(r, r))
+    z = ml.apply(r)
+    p = z.copy()
+    rz = dot(r, z)
+    it = 0
+    while rnorm > tol * bnorm and it < maxiter:
+        spmv(indptr, indices, data, p, ap)
+        pap = dot(p, ap)
+        if pap <= 0.0:
+            break
+        alpha = rz / pap
+        x += alpha * p
+        r -= alpha * ap
+        rnorm = np.sqrt(dot(r, r))
+        it += 1
+        if rnorm <= tol * bnorm:
+            break
+        z = ml.apply(r)
+        rz_new = dot(r, z)
+        p *= rz_new / rz
+        p += z
+        rz = rz_new
+    spmv(indptr, indices, data, x, ap)
+    return it, float(np.sqrt(dot(b - ap, b - ap)) / bnorm)

@@ -1,9 +1,0 @@
-"""The paper's snow-glide study (§5): from a simulated glide to the glide and creep factors N and K,
-from many runs to a regression μ_p = c1 N + c2 K + c0, and from measured N and K back to a plastic
-viscosity for full-depth avalanche simulations (docs/glide.md).
-
-Modules: :mod:`~mps.glide.factors` (eqs 9–11), :mod:`~mps.glide.regression` (least squares with the
-ANOVA table, the paper's published formula, the inverse), :mod:`~mps.glide.snow` (the snow-property
-table), :mod:`~mps.glide.study` (runs of the glide box), :mod:`~mps.glide.calibrate`,
-:mod:`~mps.glide.figures`, :mod:`~mps.glide.report`, :mod:`~mps.glide.bench`.
-"""

@@ -1,1 +1,0 @@
-"""Particle output shared by the MPS and granular solvers (VTK/ParaView series)."""
