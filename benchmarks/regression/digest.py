@@ -29,10 +29,7 @@ DEFAULT_SCENES = [
 SKIP_SUFFIXES = {".png", ".pdf", ".svg"}
 SKIP_NAMES = {"scene.toml"}
 TIMING_WORDS = ("wall", "elapsed", "version", "compile", "created", "date", "seconds_per", "per_s",
-                "rate", "cpu", "threads", "host",
-                # wall-clock measurements of stages and phases (mps "stage_seconds", hazard "timings_s"):
-                # they differ between two runs of the same code, so digests that include them never match
-                "seconds", "timings")
+                "rate", "cpu", "threads", "host")
 
 
 def _clean(value):
