@@ -28,7 +28,7 @@ DEFAULT_SCENES = [
 ]
 SKIP_SUFFIXES = {".png", ".pdf", ".svg"}
 SKIP_NAMES = {"scene.toml"}
-TIMING_WORDS = ("wall", "elapsed", "version", "compile", "created", "date", "seconds_per", "per_s",
+TIMING_WORDS = ("wall", "elapsed", "version", "compile", "created", "date", "seconds", "timing", "per_s",
                 "rate", "cpu", "threads", "host")
 
 
