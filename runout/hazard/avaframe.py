@@ -60,7 +60,7 @@ def release_attributes(path: Path) -> tuple[float | None, float | None]:
 def avaframe_scene(directory: str | Path, *, release: str | None = None, reference: str | None = None,
                    members: int = 200, calibrate: bool = True, out_dir: str | None = None) -> dict:
     """The scene data (a dict for :func:`runout.scene.load.validate`) of an AvaFrame directory."""
-    from runout.hazard.reference import read_reference
+    from runout.analysis.reference import read_reference
 
     root = Path(directory).expanduser().resolve()
     inputs = root / "Inputs"

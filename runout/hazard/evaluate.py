@@ -50,8 +50,8 @@ class HazardSetup:
 
     def __init__(self, scene):
         from runout.hazard.footprint import release_width_m
-        from runout.hazard.frame import ThalwegFrame
-        from runout.hazard.thalweg import Thalweg
+        from runout.analysis.frame import ThalwegFrame
+        from runout.analysis.thalweg import Thalweg
         from runout.pointmass.inputs import build_start
         from runout.pointmass.simulation import model_from_scene
 

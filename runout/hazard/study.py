@@ -164,7 +164,7 @@ def _runout(setup, field, start=None) -> dict | None:
 def comparison(setup, fields, reference, resampling: str, members_fig: dict, nominal_fig: dict,
                calibration) -> tuple[dict, np.ndarray | None]:
     """The comparison figures (``comparison.json``) and the reference ppr on our nodes."""
-    from runout.hazard.aimec import footprint_overlap
+    from runout.analysis.aimec import footprint_overlap
 
     ours = fields[fields["comparison_key"]]
     angles = np.asarray(members_fig["runout_angle_deg"], dtype=float)
@@ -187,7 +187,7 @@ def comparison(setup, fields, reference, resampling: str, members_fig: dict, nom
     }
     theirs = None
     if reference is not None:
-        from runout.hazard.reference import resample_to_terrain
+        from runout.analysis.reference import resample_to_terrain
 
         theirs = resample_to_terrain(reference.ppr_path, setup.terrain, resampling)
         ref = reference.summary(setup.density)
@@ -213,7 +213,7 @@ def run_study(scene, out_dir, *, members: int | None = None) -> dict:
     from runout.hazard.calibrate import run_calibration
     from runout.hazard.evaluate import HazardSetup
     from runout.hazard.products import write_products
-    from runout.hazard.reference import read_reference
+    from runout.analysis.reference import read_reference
     from runout.pointmass.simulation import run_path
 
     out_dir = Path(out_dir)

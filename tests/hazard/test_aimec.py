@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from affine import Affine
 
-from runout.hazard.aimec import cell_centres, footprint_overlap, runout_along_thalweg
-from runout.hazard.thalweg import Thalweg
+from runout.analysis.aimec import cell_centres, footprint_overlap, runout_along_thalweg
+from runout.analysis.thalweg import Thalweg
 
 AVAFRAME = Path(__file__).resolve().parents[2] / "examples" / "avaframe"
 

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from runout.hazard.aimec import cell_centres, runout_along_thalweg
+from runout.analysis.aimec import cell_centres, runout_along_thalweg
 from runout.hazard.footprint import release_width_m, widen
-from runout.hazard.frame import ThalwegFrame
-from runout.hazard.thalweg import Thalweg
+from runout.analysis.frame import ThalwegFrame
+from runout.analysis.thalweg import Thalweg
 from runout.pointmass.model import MemberResults
 
 

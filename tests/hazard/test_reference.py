@@ -9,7 +9,7 @@ from affine import Affine
 
 from hz_scenes import write_parabola_dem
 from runout.errors import InputError
-from runout.hazard.reference import read_reference, resample_to_terrain
+from runout.analysis.reference import read_reference, resample_to_terrain
 
 
 def _write(path, data, transform, crs="EPSG:31287"):

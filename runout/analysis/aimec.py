@@ -20,7 +20,7 @@ from typing import Callable
 
 import numpy as np
 
-from runout.hazard.thalweg import Thalweg
+from runout.analysis.thalweg import Thalweg
 
 
 @dataclass(frozen=True)
@@ -151,3 +151,13 @@ def footprint_overlap(ours: np.ndarray, theirs: np.ndarray, cell_area_m2: float,
     return FootprintOverlap(both_m2=float((a & b).sum() * cell_area_m2),
                             only_ours_m2=float((a & ~b).sum() * cell_area_m2),
                             only_theirs_m2=float((~a & b).sum() * cell_area_m2))
+
+
+def footprint_iou(ours: np.ndarray, theirs: np.ndarray, cell_area_m2: float = 1.0,
+                  threshold: float = 1.0) -> float:
+    """Intersection over union of the areas where two fields on the same raster exceed ``threshold``.
+
+    IoU = |A ∩ B| / |A ∪ B| with A = {ours > threshold}, B = {theirs > threshold} (NaN counts as not
+    reached); NaN when neither exceeds it.
+    """
+    return footprint_overlap(ours, theirs, cell_area_m2, threshold).jaccard

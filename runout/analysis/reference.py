@@ -1,6 +1,6 @@
 """An AvaFrame reference result: its peak fields on our grid and its ana3AIMEC runout figures.
 
-A reference directory as AvaFrame's benchmarks (and ``../shared/data/avaframe/<case>/reference/<test>/``)
+A reference directory as AvaFrame's benchmarks (and ``examples/avaframe/<case>/reference/<test>/``)
 hold it: ``*_ppr.asc|tif`` (peak pressure, kPa), optionally ``*_pfv.*`` (peak velocity, m/s) and
 ``*_pft.*``, ``aimec/aimec_summary.json`` (runout along ``path_aimec``: ``sRunout``, ``deltaSXY``,
 ``runoutAngle``...), ``*_desDict.json`` (run time) and ``*_com1DFACfg.ini`` (the release scenario).

@@ -3,7 +3,7 @@
 Calibration and ensembles evaluate the runout along the thalweg of many fields on the same grid. The
 projection (s, l, inside) of the nodes does not depend on the field, so :class:`ThalwegFrame` computes it
 once; the runout of a field is then a minimum and a maximum over the nodes it reaches. The definitions
-are those of :func:`runout.hazard.aimec.runout_along_thalweg` (ana3AIMEC), and the two give identical
+are those of :func:`runout.analysis.aimec.runout_along_thalweg` (ana3AIMEC), and the two give identical
 results on the same field (tested).
 """
 
@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from runout.hazard.aimec import RunoutAlongThalweg, runout_result
-from runout.hazard.thalweg import Thalweg
+from runout.analysis.aimec import RunoutAlongThalweg, runout_result
+from runout.analysis.thalweg import Thalweg
 
 #: nodes projected per chunk (bounds the (nodes x segments) temporaries)
 _CHUNK = 20_000
@@ -92,6 +92,38 @@ class ThalwegFrame:
         hit_nodes = _as_nodes(hit, self.s.size)
         band = hit_nodes[self.in_band[hit_nodes]]
         return float(self.s[band].max()) if band.size else float("nan")
+
+
+def runout_on_terrain(values, terrain, thalweg: Thalweg, *, threshold: float = 1.0,
+                      domain_width_m: float = 600.0, start=None) -> RunoutAlongThalweg:
+    """Runout along ``thalweg`` of a field at the nodes of ``terrain`` (ana3AIMEC definitions).
+
+    Parameters
+    ----------
+    values : ndarray of shape (number_of_nodes,) or the node raster's shape
+        Peak field at the nodes (e.g. peak pressure in kPa); NaN: not reached.
+    terrain : dem_terrains.Terrain
+    thalweg : Thalweg
+    threshold : float
+        Nodes with values above it count as reached (1 kPa).
+    domain_width_m : float
+        Width of the analysis band centred on the thalweg (600 m).
+    start : ndarray, optional
+        Nodes (mask or indices) that count for s_start in addition (see :meth:`ThalwegFrame.runout`).
+
+    Returns
+    -------
+    RunoutAlongThalweg
+        s_start, s_runout, ΔS_xy = s_runout - s_start, Δz on the thalweg, runout angle atan(Δz/ΔS_xy).
+
+    Raises
+    ------
+    ValueError
+        If no node in the band exceeds the threshold.
+    """
+    frame = ThalwegFrame(terrain, thalweg, domain_width_m)
+    v = np.nan_to_num(np.asarray(values, dtype=float).reshape(-1), nan=-np.inf)
+    return frame.runout(np.flatnonzero(v > threshold), start, threshold=threshold)
 
 
 def _as_nodes(hit, n: int) -> np.ndarray:
