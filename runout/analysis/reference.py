@@ -52,6 +52,31 @@ class Reference:
         return self.directory.name
 
     @property
+    def sim_type(self) -> str | None:
+        """AvaFrame's simulation type from the result name ``<rel>_<hash>_<C|D>_<S|M|L>_<simType>_dfa_ppr``:
+        ``null`` (no entrainment, no resistance), ``ent``, ``res``, ``entres``; None if not in the name."""
+        parts = self.ppr_path.stem.split("_")
+        for i, part in enumerate(parts[:-1]):
+            if part == "dfa" and i > 0 and parts[i - 1] in SIM_TYPES:
+                return parts[i - 1]
+        return None
+
+    @property
+    def is_null_test(self) -> bool:
+        """A null simulation (or a folder named ``*NullTest``): what a model without entrainment and
+        resistance represents."""
+        return self.sim_type == "null" or (self.sim_type is None and self.name.endswith("NullTest"))
+
+    @property
+    def volume_class(self) -> str | None:
+        """The samosAT friction set com1DFA used (``S``, ``M``, ``L`` of the result name), if any."""
+        parts = self.ppr_path.stem.split("_")
+        for i, part in enumerate(parts[:-1]):
+            if part == "dfa" and i > 1 and parts[i - 2] in ("S", "M", "L"):
+                return parts[i - 2]
+        return None
+
+    @property
     def runout_angle_deg(self) -> float | None:
         v = self.aimec.get("runoutAngle")
         return float(v) if v is not None else None
@@ -74,8 +99,23 @@ class Reference:
         out = {k: float(self.aimec[k]) for k in keys if k in self.aimec}
         out.update({"directory": str(self.directory), "ppr": self.ppr_path.name,
                     "max_speed_mps": self.max_speed_mps(density_kg_per_m3), "run_time_s": self.run_time_s,
-                    "release_scenario": self.release_scenario})
+                    "release_scenario": self.release_scenario, "sim_type": self.sim_type,
+                    "null_test": self.is_null_test, "volume_class": self.volume_class})
         return out
+
+
+#: AvaFrame's simulation types (com1DFA simTypeList)
+SIM_TYPES = ("null", "ent", "res", "entres", "available")
+
+
+def non_null_warning(reference) -> str | None:
+    """The warning a report carries when it compares with a reference that is not a null simulation."""
+    if reference is None or reference.is_null_test:
+        return None
+    what = {"res": "forest resistance and detrainment", "ent": "entrainment",
+            "entres": "entrainment and forest resistance"}.get(reference.sim_type, "processes")
+    return (f"WARNING: reference {reference.name} is a {reference.sim_type or 'non-null'} simulation ({what}), "
+            "not a null test; compared because it was named explicitly")
 
 
 def _one(directory: Path, pattern: str, required: bool) -> Path | None:

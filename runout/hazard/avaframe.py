@@ -10,10 +10,13 @@ Layout (AvaFrame's ``data/<case>/``)::
 The release is ``release`` if given, else the reference's ``releaseScenario`` (its com1DFA
 configuration), else the only release file. The reference is ``reference`` if given, else the first
 ``*NullTest`` (no entrainment, no resistance: what the point-mass model without those effects
-represents), else the first with a peak-pressure raster.
+represents); a directory without one (avaParabola: a forest-resistance run; avaHelixChannel: an
+entrainment run) is compared with its reference only when ``reference`` names it, and the report then
+carries a warning in its first line.
 
-Defaults of the physics (docs/hazard.md): Coulomb friction (mu calibrated to the reference's runout
-angle when there is one) and Voellmy drag with xi = 1500 m/s^2 and the flow height equal to the release
+Defaults of the physics (docs/hazard.md): Coulomb friction (mu calibrated to the α–β runout point of
+``Inputs/LINES/pathAB.shp``, as AvaFrame's com3Hybrid, or taken from the release volume class; never
+fitted to the reference unless asked) and Voellmy drag with xi = 1500 m/s^2 and the flow height equal to the release
 thickness; ``lift_off = "continue"`` for the noisy curvature of a 5 m DEM; an ensemble varying mu
 (normal, std 0.02), xi (lognormal, sigma 0.3) and the release thickness (ci95 of the release file where
 present, else normal with std 0.15 of the thickness).
@@ -58,8 +61,15 @@ def release_attributes(path: Path) -> tuple[float | None, float | None]:
 
 
 def avaframe_scene(directory: str | Path, *, release: str | None = None, reference: str | None = None,
-                   members: int = 200, calibrate: bool = True, out_dir: str | None = None) -> dict:
-    """The scene data (a dict for :func:`runout.scene.load.validate`) of an AvaFrame directory."""
+                   members: int = 200, calibrate: bool | str = True, target_angle_deg: float | None = None,
+                   out_dir: str | None = None) -> dict:
+    """The scene data (a dict for :func:`runout.scene.load.validate`) of an AvaFrame directory.
+
+    ``calibrate``: False (the scene's mu 0.3), True (the default target: the α–β runout point of
+    ``Inputs/LINES/*AB*.shp`` with the split point where the directory has them, else the release
+    volume class), or a target name (``alphabeta``, ``volume_class``, ``reference``,
+    ``runout_angle`` with ``target_angle_deg``). Never the reference unless asked.
+    """
     from runout.analysis.reference import read_reference
 
     root = Path(directory).expanduser().resolve()
@@ -77,10 +87,12 @@ def avaframe_scene(directory: str | Path, *, release: str | None = None, referen
     ref_dir = None
     if reference is not None:
         ref_dir = _choose(refs, reference, "reference", ref_root, "--reference")
-    elif refs:
-        nulls = [p for p in refs if p.name.endswith("NullTest")]
-        ref_dir = (nulls or refs)[0]
     ref = read_reference(ref_dir) if ref_dir is not None else None
+    if reference is None:
+        # only a null simulation is compared without being named (the point mass has no entrainment or
+        # forest): never a res/ent run silently
+        nulls = [r for r in (read_reference(p) for p in refs) if r.is_null_test]
+        ref = nulls[0] if nulls else None
     rels = sorted((inputs / "REL").glob("*.shp")) if (inputs / "REL").is_dir() else []
     if not rels:
         raise InputError(f"{inputs / 'REL'}: no release shapefile (*.shp)")
@@ -111,6 +123,28 @@ def avaframe_scene(directory: str | Path, *, release: str | None = None, referen
         data["hazard"]["thalweg"] = str(thalweg)
     if ref is not None:
         data["reference"] = {"directory": str(ref.directory), "resampling": "nearest"}
-        if calibrate and thalweg.is_file() and ref.runout_angle_deg is not None:
-            data["calibration"] = {"parameters": ["mu"]}
+    if calibrate is not False:
+        data["calibration"] = calibration_table(inputs, calibrate, target_angle_deg, thalweg.is_file())
     return data
+
+
+def calibration_table(inputs: Path, calibrate, target_angle_deg, has_thalweg: bool) -> dict:
+    """The ``[calibration]`` of an AvaFrame directory's scene (see :func:`avaframe_scene`)."""
+    ab = sorted((inputs / "LINES").glob("*AB*.shp")) if (inputs / "LINES").is_dir() else []
+    split = sorted((inputs / "POINTS").glob("*.shp")) if (inputs / "POINTS").is_dir() else []
+    kind = calibrate
+    if calibrate is True:
+        kind = "runout_angle" if target_angle_deg is not None else \
+            ("alphabeta" if ab and has_thalweg else "volume_class")
+    table = {"parameters": ["mu"], "target": kind}
+    if kind == "alphabeta":
+        if not ab:
+            raise InputError(f"{inputs / 'LINES'}: no *AB*.shp profile for the alpha-beta target")
+        table["ab_path"] = str(ab[0])
+        if split:
+            table["ab_split_point"] = str(split[0])
+    if kind == "runout_angle":
+        if target_angle_deg is None:
+            raise InputError("--target-angle DEG: missing for the runout_angle target")
+        table["target_runout_angle_deg"] = float(target_angle_deg)
+    return table

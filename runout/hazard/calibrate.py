@@ -53,6 +53,9 @@ class Calibration:
         The same for the max speed (drag calibration), else the achieved speed only.
     crossings : int
         Upward crossings of the target found by the first mu scan.
+    source : dict
+        Where the target came from: ``target`` (runout_angle, alphabeta, volume_class, reference) and its
+        details (the α–β point, the volume class, the reference's name).
     evaluations, members : int
         Kernel calls and members run.
     history : list of dict
@@ -71,11 +74,16 @@ class Calibration:
     evaluations: int = 0
     members: int = 0
     history: list = field(default_factory=list)
+    source: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         out = asdict(self)
         out.pop("history")
         return out
+
+    @property
+    def target(self) -> str | None:
+        return self.source.get("target")
 
 
 def _angles(setup, mus, fixed: dict, history: list) -> tuple[np.ndarray, np.ndarray]:
@@ -182,18 +190,71 @@ def calibrate_mu_drag(setup, drag_key: str, target_deg: float, target_speed: flo
             "converged": bool(change.size and best["converged"] and abs(best["speed_residual"]) <= 0.5)}
 
 
-def run_calibration(setup, section, reference=None) -> Calibration:
-    """Calibrate as ``[calibration]`` says; targets default to the reference's figures."""
+def ab_target(setup, section) -> dict:
+    """The runout angle along the thalweg of the alpha-beta runout point (``calibration.ab_*``).
+
+    The profile line of ``ab_path`` whose top is nearest the release centroid; the α point
+    (``ab_point``) projected onto the thalweg; the angle with ana3AIMEC's definitions from the top of the
+    release on the thalweg (:func:`runout.analysis.alphabeta_case.ab_runout_on_thalweg`).
+    """
+    from runout.analysis.alphabeta import alpha_beta_on_terrain, parameter_set, read_lines, read_points
+    from runout.analysis.alphabeta_case import ab_runout_on_thalweg
     from runout.errors import InputError
 
-    target = section.target_runout_angle_deg
-    if target is None:
-        target = reference.runout_angle_deg if reference is not None else None
-        if target is None:
-            raise InputError(f"{setup.scene.source}: key 'calibration.target_runout_angle_deg': missing, and the "
-                             "reference has no aimec/aimec_summary.json runoutAngle")
+    lines = read_lines(section.ab_path)
+    x0, y0 = setup.start.x_m, setup.start.y_m
+    name, xy = min(lines, key=lambda item: min(np.hypot(item[1][0, 0] - x0, item[1][0, 1] - y0),
+                                              np.hypot(item[1][-1, 0] - x0, item[1][-1, 1] - y0)))
+    split = read_points(section.ab_split_point) if section.ab_split_point is not None else None
+    ((_, res),) = alpha_beta_on_terrain(setup.terrain, [(name, xy)], parameter_set(section.ab_parameters),
+                                        split_points=split)
+    on = ab_runout_on_thalweg(res, setup.frame, setup.release_nodes, key=section.ab_point)
+    if not np.isfinite(on["runout_angle_deg"]):
+        raise InputError(f"{setup.scene.source}: key 'calibration.ab_path': the alpha-beta point "
+                         f"{section.ab_point!r} of profile {name!r} is not on the thalweg's band")
+    return {"profile": name, "parameter_set": res.parameter_set, "point": section.ab_point,
+            "beta_deg": res.beta_deg, "alpha_deg": res.points[section.ab_point]["angle_deg"],
+            "s_on_profile_m": res.points[section.ab_point]["s_m"], **on}
+
+
+def run_calibration(setup, section, reference=None) -> Calibration:
+    """Calibrate as ``[calibration]`` says (:func:`runout.hazard.scene.calibration_target`).
+
+    ``runout_angle``: the given angle; ``alphabeta``: the α–β runout point's angle (:func:`ab_target`);
+    ``volume_class``: no search, mu of the release volume class; ``reference``: the reference's own
+    runout angle (and peak speed with drag): a fit to the result it is compared with.
+    """
+    from runout.errors import InputError
+    from runout.hazard.friction_sets import class_mu, volume_class
+    from runout.hazard.scene import calibration_target
+
+    kind = calibration_target(section)
     history: list = []
     e0, m0 = setup.evaluations, setup.members_run
+    source = {"target": kind}
+    if kind == "volume_class":
+        volume = float(setup.start.release.volume_m3)
+        mu = class_mu(volume, section.volume_class_mu)
+        ev = setup.evaluate([{MU: mu}])
+        angle = float(ev.figures["runout_angle_deg"][0])
+        cal = Calibration(values={MU: mu}, target_runout_angle_deg=float("nan"), runout_angle_deg=angle,
+                          residual_deg=float("nan"), max_speed_mps=float(ev.figures["max_speed_mps"][0]),
+                          crossings=0, converged=True)
+        cal.source = {**source, "release_volume_m3": volume, "volume_class": volume_class(volume)}
+        cal.evaluations, cal.members = setup.evaluations - e0, setup.members_run - m0
+        return cal
+    if kind == "runout_angle":
+        target = section.target_runout_angle_deg
+    elif kind == "alphabeta":
+        ab = ab_target(setup, section)
+        target = ab["runout_angle_deg"]
+        source["alphabeta"] = ab
+    else:
+        target = reference.runout_angle_deg if reference is not None else None
+        if target is None:
+            raise InputError(f"{setup.scene.source}: key 'calibration.target': 'reference', but the reference "
+                             "has no aimec/aimec_summary.json runoutAngle")
+        source["reference"] = reference.name
     if "drag" not in section.parameters:
         res = calibrate_mu(setup, target, section.mu_range, scan_points=section.scan_points,
                            tolerance_deg=section.tolerance_deg, history=history)
@@ -206,10 +267,10 @@ def run_calibration(setup, section, reference=None) -> Calibration:
         key = setup.drag_key()
         speed = section.target_max_speed_mps
         if speed is None:
-            speed = reference.max_speed_mps(setup.density) if reference is not None else None
+            speed = reference.max_speed_mps(setup.density) if reference is not None and kind == "reference" \
+                else None
             if speed is None:
-                raise InputError(f"{setup.scene.source}: key 'calibration.target_max_speed_mps': missing, and "
-                                 "there is no reference")
+                raise InputError(f"{setup.scene.source}: key 'calibration.target_max_speed_mps': missing")
         drag_range = section.drag_range or default_drag_range(key, setup.start.mass_kg)
         res = calibrate_mu_drag(setup, key, target, speed, section.mu_range, drag_range,
                                 scan_points=section.scan_points, tolerance_deg=section.tolerance_deg,
@@ -220,7 +281,18 @@ def run_calibration(setup, section, reference=None) -> Calibration:
                           target_max_speed_mps=float(speed), max_speed_mps=res["max_speed_mps"],
                           residual_mps=res["speed_residual"], crossings=res["crossings"],
                           converged=res["converged"])
+    cal.source = source
     cal.evaluations = setup.evaluations - e0
     cal.members = setup.members_run - m0
     cal.history = history
     return cal
+
+
+def fitted_to_reference(calibration) -> bool:
+    """Whether a calibration took its target from the reference result."""
+    return calibration is not None and calibration.source.get("target") == "reference"
+
+
+#: the first line of every report whose calibration saw the reference
+FITTED_NOTE = ("CALIBRATED TO THE REFERENCE (calibration.target = 'reference'): the agreement below is "
+               "fitted, not predicted")

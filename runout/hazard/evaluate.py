@@ -4,19 +4,22 @@
 its terrain (read once), the release nodes, the thalweg frame, the lateral footprint width, the flow
 density and the pressure threshold. :meth:`HazardSetup.evaluate` runs a list of dotted-key overrides as
 members of one kernel call (:func:`runout.pointmass.ensemble.run_members`), widens their paths into
-bands (:mod:`runout.hazard.footprint`) and returns per-member figures: runout along the thalweg (the
-release counts for the start station, the band above the threshold for the runout station), max speed,
-stop time and end reason.
+bands (:mod:`runout.hazard.footprint`), gives the release nodes the speed of the snow leaving them
+(:mod:`runout.hazard.releases`) and returns per-member figures: runout along the thalweg with ana3AIMEC's
+definitions (the nodes above the threshold give both the start and the runout station), max speed, stop
+time and end reason. A release of several separate regions starts one point per region; a member is the
+union of its regions' points.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from runout.errors import InputError
+from runout.hazard.releases import G, release_regions
 from runout.pointmass import layout as L
 
 
@@ -68,6 +71,12 @@ class HazardSetup:
         else:
             self.release_nodes = np.zeros(0, dtype=np.int64)
             self.release_thickness_m = None
+        self.regions = release_regions(self.terrain, grid.at_node["snow__release_depth"]) \
+            if self.release_nodes.size else []
+        st = self.pm.values.get("start")
+        own_start = st is not None and (st.x_m is not None or st.y_m is not None)
+        #: one point per release region (not when [start] places the point)
+        self.region_starts = self._region_starts(scene.source) if len(self.regions) > 1 and not own_start else None
         hz = scene.hazard
         self.threshold_kpa = float(hz.threshold_kpa)
         self.density = float(scene.output.flow_density_kg_per_m3)
@@ -85,6 +94,30 @@ class HazardSetup:
         self.members_run = 0
 
     # -- helpers ------------------------------------------------------------------------------------
+    def _region_starts(self, source) -> np.ndarray:
+        """Start rows (x, y, u, w, mass fraction) of the regions' points."""
+        from runout.pointmass.inputs import check_on_terrain
+
+        rows = np.zeros((len(self.regions), 5))
+        for r, reg in enumerate(self.regions):
+            check_on_terrain(self.terrain, reg.x_m, reg.y_m, f"{source}: key 'release' (region {r + 1})")
+            rows[r] = (reg.x_m, reg.y_m, 0.0, 0.0, reg.mass_fraction)
+        return rows
+
+    def nominal_scene(self):
+        """The point-mass scene of the recorded nominal path: the largest region's point when the release
+        has several regions (each runs its own point), else the base scene."""
+        if self.region_starts is None:
+            return self.pm
+        x, y, _, _, frac = self.region_starts[0]
+        return self.pm.with_values({"start.x_m": float(x), "start.y_m": float(y),
+                                    "start.mass_kg": float(self.start.mass_kg * frac)})
+
+    @property
+    def points_per_member(self) -> int:
+        """Point masses run per member: one per release region."""
+        return 1 if self.region_starts is None else len(self.region_starts)
+
     def pressure(self, speed) -> np.ndarray:
         """Dynamic pressure rho V^2 in kPa."""
         return self.density * np.asarray(speed, dtype=float) ** 2 / 1000.0
@@ -143,7 +176,21 @@ class HazardSetup:
             members = build_members(self.pm, scenes, what=self.scene.source, terrain=self.terrain)
         if mass_factors is not None:
             members.starts[:, L.S_M] *= np.asarray(mass_factors, dtype=float)
+        if self.region_starts is not None:
+            members = self._per_region(members)
         return members
+
+    def _per_region(self, members):
+        """Every member repeated once per release region (member m, region r at m R + r)."""
+        from runout.pointmass.ensemble import Members
+
+        r = len(self.region_starts)
+        starts = np.repeat(members.starts, r, axis=0)
+        rows = np.tile(self.region_starts, (members.size, 1))
+        starts[:, [L.S_X, L.S_Y, L.S_U, L.S_W]] = rows[:, :4]
+        starts[:, L.S_M] *= rows[:, 4]
+        return Members(scene=members.scene, terrain=members.terrain, model=members.model, starts=starts,
+                       params=np.repeat(members.params, r, axis=0), fparams=np.repeat(members.fparams, r, axis=0))
 
     def evaluate(self, overrides: list[dict], mass_factors=None) -> Evaluation:
         """Run the overrides as members of one kernel call; widen; measure each member."""
@@ -152,16 +199,43 @@ class HazardSetup:
 
         members = self.members(overrides, mass_factors)
         raw = run_members(members)
+        if self.region_starts is not None:
+            raw = merge_regions(raw, len(self.region_starts))
         wide = widen(raw, self.terrain, self.width_m, self.release_nodes)
+        wide = self.with_release_speeds(wide, overrides)
         self.evaluations += 1
         self.members_run += members.size
         return Evaluation(results=wide, figures=self.member_figures(wide))
+
+    def with_release_speeds(self, results, overrides):
+        """The release nodes of every member get the speed of the snow leaving them (:mod:`releases`),
+        with the member's mu, capped by its max speed; the larger of that and a band's speed."""
+        if not self.regions:
+            return results
+        base_mu = self.value("effects.friction.mu") or 0.0
+        mu = np.array([float(o.get("effects.friction.mu", base_mu)) for o in overrides])
+        lookup = np.full(results.n_nodes, -1, dtype=np.int64)
+        nodes = np.concatenate([r.nodes for r in self.regions])
+        dist = np.concatenate([r.distance_m for r in self.regions])
+        tan = np.concatenate([np.full(r.nodes.size, r.tan_slope) for r in self.regions])
+        lookup[nodes] = np.arange(nodes.size)
+        visit = np.asarray(results.visit_nodes)
+        idx = lookup[visit]
+        rel = idx >= 0
+        member = np.repeat(np.arange(results.size), np.diff(np.asarray(results.visit_offsets)))[rel]
+        k = idx[rel]
+        v = np.sqrt(np.maximum(2.0 * G * dist[k] * (tan[k] - mu[member]), 0.0))
+        v = np.minimum(v, results.out[member, L.O_VMAX_ALL])
+        speeds = np.array(results.visit_speeds, dtype=float)
+        speeds[rel] = np.maximum(speeds[rel], v)
+        return replace(results, visit_speeds=speeds)
 
     def member_figures(self, results) -> dict:
         """Per-member figures of widened results (see :class:`Evaluation`).
 
         The runout of all members at once: the same definitions as :meth:`ThalwegFrame.runout` (tested
-        equal), with the release (reached by every member) counting for the start station.
+        equal) and ana3AIMEC's: the start station is the smallest of the nodes above the threshold (the
+        release nodes exceed it where the snow leaving them does).
         """
         out = results.out
         n = results.size
@@ -179,9 +253,6 @@ class HazardSetup:
             s_min = np.minimum.reduceat(np.where(hit, s, np.inf), starts)
             s_max[counts == 0] = -np.inf
             s_min[counts == 0] = np.inf
-            rel = self.release_nodes[fr.in_band[self.release_nodes]] if self.release_nodes.size else self.release_nodes
-            if rel.size:
-                s_min = np.minimum(s_min, float(fr.s[rel].min()))
             ok = np.isfinite(s_max)
             if ok.any():
                 ends = fr.thalweg.point_at(np.concatenate([s_min[ok], s_max[ok]]))
@@ -204,6 +275,27 @@ class HazardSetup:
         fig["final_y_m"] = out[:, L.O_Y].copy()
         fig["end_reason"] = results.reasons()
         return fig
+
+
+def merge_regions(raw, regions: int):
+    """Members of ``regions`` points each (member m, region r at m R + r) merged into one member each.
+
+    A member's visits are the union of its points' (the largest speed where they overlap); its ``out``
+    row is that of its largest region (the first) with the largest speed of all its points.
+    """
+    n = raw.size // regions
+    counts = np.diff(np.asarray(raw.visit_offsets))
+    member = np.repeat(np.arange(raw.size) // regions, counts)
+    key = member.astype(np.int64) * raw.n_nodes + np.asarray(raw.visit_nodes, dtype=np.int64)
+    order = np.argsort(key, kind="stable")
+    uniq, first = np.unique(key[order], return_index=True)
+    speeds = np.maximum.reduceat(np.asarray(raw.visit_speeds, dtype=float)[order], first) if uniq.size \
+        else np.zeros(0)
+    offsets = np.searchsorted(uniq // raw.n_nodes, np.arange(n + 1)).astype(np.int64)
+    out = raw.out[::regions].copy()
+    out[:, L.O_VMAX_ALL] = raw.out[:, L.O_VMAX_ALL].reshape(n, regions).max(axis=1)
+    return replace(raw, out=out, visit_offsets=offsets, visit_nodes=(uniq % raw.n_nodes).astype(np.int64),
+                   visit_speeds=speeds, counters=None)
 
 
 def pointmass_base(scene):

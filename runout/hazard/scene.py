@@ -19,7 +19,9 @@ Products: ``reach_probability.tif``, ``max_speed.tif``, ``max_pressure.tif`` (kP
 
 from __future__ import annotations
 
+from runout.analysis.alphabeta import PARAMETER_SETS
 from runout.hazard.distributions import VarySpec
+from runout.hazard.friction_sets import DEFAULT_CLASS_MU
 from runout.models import ModelSpec, RunOptions, register_model
 from runout.pointmass.effects import EFFECTS
 from runout.pointmass.scene import NUMERICS, OUTPUT_PM, START, _start_or_release
@@ -83,15 +85,36 @@ def _calibration_checks(section, path, ctx) -> None:
         raise ctx.error(f"{path}.parameters", f"{list(section.parameters)!r}: allowed: ['mu'] or ['mu', 'drag']")
 
 
+#: calibration targets
+TARGETS = ("runout_angle", "alphabeta", "volume_class", "reference")
+#: alpha-beta runout points
+AB_POINTS = ("alpha", "alpha-1sd", "alpha-2sd", "alpha+1sd")
+
 CALIBRATION = Table({
+    "target": String("what mu is chosen to match: runout_angle (target_runout_angle_deg), alphabeta (the "
+                     "alpha-beta runout point of ab_path, as AvaFrame's com3Hybrid), volume_class (no fit: mu "
+                     "of the release volume class), reference (the reference's own runout angle: a fit to the "
+                     "answer, said in the report's first line); default: runout_angle when "
+                     "target_runout_angle_deg is given", choices=TARGETS, optional=True),
+    "ab_path": FilePath("alpha-beta profile line(s) (AvaFrame Inputs/LINES/pathAB.shp, or GeoJSON); the "
+                        "line whose top is nearest the release is used", suffixes=(".shp", ".geojson", ".json"),
+                        optional=True),
+    "ab_split_point": FilePath("split point shapefile (AvaFrame Inputs/POINTS/splitPoint.shp)",
+                               suffixes=(".shp",), optional=True),
+    "ab_parameters": String("alpha-beta regression set", choices=tuple(PARAMETER_SETS), default="austria"),
+    "ab_point": String("which alpha-beta runout point is the target", choices=AB_POINTS, default="alpha"),
+    "volume_class_mu": Array(Number(exclusive_minimum=0.0), "mu of the small, medium, large release volume "
+                             "classes (< 25000, < 60000, >= 60000 m3: com1DFA's samosATAuto classes)",
+                             length=3, default=DEFAULT_CLASS_MU),
     "parameters": Array(String(choices=("mu", "drag")), "what to calibrate: ['mu'] or ['mu', 'drag'] (the "
                         "turbulent drag coefficient of [effects.turbulent_drag] on the max speed)",
                         min_length=1, max_length=2, default=("mu",)),
-    "target_runout_angle_deg": Number("runout angle to match along the thalweg (degrees); default: the "
-                                      "reference's runoutAngle", exclusive_minimum=0.0, exclusive_maximum=90.0,
+    "target_runout_angle_deg": Number("runout angle to match along the thalweg (degrees; target = "
+                                      "'runout_angle')", exclusive_minimum=0.0, exclusive_maximum=90.0,
                                       optional=True),
-    "target_max_speed_mps": Number("max speed of the main point to match with 'drag' (m/s); default: the "
-                                   "reference's peak velocity", exclusive_minimum=0.0, optional=True),
+    "target_max_speed_mps": Number("max speed of the main point to match with 'drag' (m/s); default with "
+                                   "target = 'reference': the reference's peak velocity", exclusive_minimum=0.0,
+                                   optional=True),
     "mu_range": Array(Number(minimum=0.0), "bracket of mu searched (-)", length=2, default=(0.05, 1.0)),
     "drag_range": Array(Number(exclusive_minimum=0.0), "bracket of the drag coefficient searched (its unit); "
                         "default by reading: xi 50-50000 m/s^2, c 1e-5-0.5 1/m, C (1e-5-0.5) x mass kg/m",
@@ -105,6 +128,13 @@ CALIBRATION = Table({
     checks=(_calibration_checks,))
 
 
+def calibration_target(cal) -> str | None:
+    """The calibration target of a validated ``[calibration]`` (``target`` or what its keys imply)."""
+    if cal.target is not None:
+        return cal.target
+    return "runout_angle" if cal.target_runout_angle_deg is not None else None
+
+
 def _hazard_checks(section, path, ctx) -> None:
     _start_or_release(section, path, ctx)
     hz = section.hazard
@@ -114,9 +144,23 @@ def _hazard_checks(section, path, ctx) -> None:
         if not has_line:
             raise ctx.error("calibration", "needs a thalweg ([hazard] thalweg or thalweg_points_m) to measure "
                                            "the runout angle")
-        if cal.target_runout_angle_deg is None and section.reference is None:
-            raise ctx.error("calibration.target_runout_angle_deg", "missing: give a target angle or a "
-                                                                   "[reference] that has one")
+        target = calibration_target(cal)
+        if target is None:
+            raise ctx.error("calibration.target", "missing: give target_runout_angle_deg, target = "
+                                                  "'alphabeta' with ab_path, 'volume_class', or 'reference' "
+                                                  "(a fit to the reference's own runout)")
+        if target == "runout_angle" and cal.target_runout_angle_deg is None:
+            raise ctx.error("calibration.target_runout_angle_deg", "missing for target = 'runout_angle'")
+        if target == "alphabeta" and cal.ab_path is None:
+            raise ctx.error("calibration.ab_path", "missing for target = 'alphabeta' (the profile line)")
+        if target == "reference" and section.reference is None:
+            raise ctx.error("calibration.target", "'reference' needs a [reference]")
+        if target == "volume_class" and section.release is None:
+            raise ctx.error("calibration.target", "'volume_class' needs a [release] (its volume)")
+        if "drag" in cal.parameters and cal.parameters[0] == "mu" and "turbulent_drag" in section.effects \
+                and target != "reference" and cal.target_max_speed_mps is None:
+            raise ctx.error("calibration.target_max_speed_mps", "missing: 'drag' needs a target speed unless "
+                                                                "target = 'reference'")
         if "drag" in cal.parameters and "turbulent_drag" not in section.effects:
             raise ctx.error("calibration.parameters", "'drag' calibrates [effects.turbulent_drag], which the "
                                                       "scene does not list")

@@ -169,13 +169,23 @@ def comparison(setup, fields, reference, resampling: str, members_fig: dict, nom
     ours = fields[fields["comparison_key"]]
     angles = np.asarray(members_fig["runout_angle_deg"], dtype=float)
     finite = angles[np.isfinite(angles)]
+    from runout.analysis.reference import non_null_warning
+    from runout.hazard.calibrate import FITTED_NOTE, fitted_to_reference
+
+    notes = []
+    if fitted_to_reference(calibration):
+        notes.append(FITTED_NOTE)
+    warning = non_null_warning(reference)
+    if warning:
+        notes.append(warning)
     out = {
+        "notes": notes,
         "threshold_kpa": setup.threshold_kpa,
         "domain_width_m": setup.frame.domain_width_m if setup.frame is not None else None,
         "footprint_width_m": setup.width_m,
         "flow_density_kg_per_m3": setup.density,
         "compared_field": fields["comparison_key"],
-        "ours": _runout(setup, ours, setup.release_nodes),
+        "ours": _runout(setup, ours),
         "ours_main_path": {k: float(nominal_fig[k][0]) for k in ("runout_angle_deg", "s_runout_m",
                                                                  "delta_s_xy_m", "max_speed_mps")},
         "members_runout_angle_deg": ({"p5": float(np.percentile(finite, 5)), "p50": float(np.median(finite)),
@@ -229,7 +239,7 @@ def run_study(scene, out_dir, *, members: int | None = None) -> dict:
         setup.set_base(calibration.values)
     times["calibration_s"] = time.perf_counter() - t
     t = time.perf_counter()
-    nominal_run = run_path(setup.pm, setup.terrain)
+    nominal_run = run_path(setup.nominal_scene(), setup.terrain)
     nominal = setup.evaluate([{}])
     ens = run_ensemble_members(setup, scene.ensemble, members, scene.seed)
     times["ensemble_s"] = time.perf_counter() - t
@@ -248,7 +258,9 @@ def run_study(scene, out_dir, *, members: int | None = None) -> dict:
     times["products_s"] = time.perf_counter() - t
     figs = ens.evaluation.figures
     summary = {
+        "notes": comp["notes"],
         "members": int(ens.evaluation.results.size),
+        "points_per_member": setup.points_per_member,
         "varied": ens.columns,
         "footprint_width_m": setup.width_m,
         "release_mass_kg": setup.start.mass_kg,

@@ -1,6 +1,5 @@
 """The AvaFrame cases as they are (shipped in examples/avaframe): scene building and a calibrated avaKot run.
 
-Skipped cleanly when the shared data are absent.
 """
 
 import json
@@ -18,7 +17,12 @@ def test_scenes_built_from_the_directories():
     kot = avaframe_scene(AVAFRAME / "avaKot")
     assert kot["terrain"]["path"].endswith("avaKot.tif") and kot["release"]["path"].endswith("relKot.shp")
     assert kot["reference"]["directory"].endswith("avaKotNullTest")   # the null test, not ResTest
-    assert kot["hazard"]["thalweg"].endswith("path_aimec.shp") and kot["calibration"] == {"parameters": ["mu"]}
+    assert kot["hazard"]["thalweg"].endswith("path_aimec.shp")
+    # default target: the alpha-beta point of pathAB below the split point, never the reference
+    cal = kot["calibration"]
+    assert cal["target"] == "alphabeta" and cal["ab_path"].endswith("pathAB.shp")
+    assert cal["ab_split_point"].endswith("splitPoint.shp")
+    assert avaframe_scene(AVAFRAME / "avaKot", calibrate="volume_class")["calibration"]["target"] == "volume_class"
     assert kot["ensemble"]["vary"]["release.thickness_m"]["distribution"] == "normal"  # relKot has no ci95
     gar = avaframe_scene(AVAFRAME / "avaGar")
     assert gar["release"]["path"].endswith("relGar.shp")   # of three: the reference's releaseScenario
@@ -28,25 +32,44 @@ def test_scenes_built_from_the_directories():
     assert alr["ensemble"]["vary"]["release.thickness_m"]["distribution"] == "ci95"   # relAlr: ci95 = 0.3
 
 
-def test_calibrated_avakot_ensemble_matches_the_reference_runout_angle(tmp_path, capsys):
-    """avaKot from its directory: mu calibrated to com1DFA's 31.03 deg (main path within 0.1 deg: the
-    runout station moves in ~5 m steps), a 30-member ensemble whose median pressure field has a runout
-    angle within 0.75 deg of 31.03 (0.40 deg measured with 500 members), rasters aligned with the DEM, and
-    footprints that overlap the reference's by at least 40 % (intersection over union)."""
+def test_non_null_references_are_compared_only_when_named():
+    """avaParabola has only a forest-resistance run, avaHelixChannel an entrainment run: the scene built
+    from the directory has no reference unless it is named, and then the study's notes warn."""
+    from runout.analysis.reference import non_null_warning, read_reference
+
+    for case in ("avaParabola", "avaHelixChannel"):
+        assert "reference" not in avaframe_scene(AVAFRAME / case)
+    named = avaframe_scene(AVAFRAME / "avaParabola", reference="avaParabolaResTest")
+    ref = read_reference(named["reference"]["directory"])
+    assert ref.sim_type == "res" and not ref.is_null_test and ref.volume_class == "L"
+    assert non_null_warning(ref).startswith("WARNING: reference avaParabolaResTest is a res simulation")
+    kot = read_reference(AVAFRAME / "avaKot" / "reference" / "avaKotNullTest")
+    assert kot.sim_type == "null" and kot.is_null_test and non_null_warning(kot) is None
+
+
+def test_avakot_predicted_from_alpha_beta_and_rasters(tmp_path, capsys):
+    """avaKot from its directory with the default target: mu calibrated to the runout angle of the
+    alpha-beta point (not to the reference: no fitted note), the main path within 0.1 deg of that target,
+    a 30-member ensemble whose footprint overlaps the reference's (IoU > 0.4), rasters aligned with the
+    DEM."""
     import rasterio
+
+    from runout.hazard.calibrate import FITTED_NOTE
 
     code = main(["hazard", "--avaframe", str(AVAFRAME / "avaKot"), "--members", "30", "--out", str(tmp_path),
                  "--set", ZERO_VISCOUS])
     assert code == 0
     printed = capsys.readouterr().out
-    assert "calibrated mu" in printed and "angle difference" in printed
+    assert "mu from: alpha-beta" in printed and FITTED_NOTE not in printed
     summary = json.loads((tmp_path / "summary.json").read_text())
     comp = summary["comparison"]
+    assert comp["notes"] == []
     assert comp["reference"]["runoutAngle"] == pytest.approx(31.03, abs=0.005)
     cal = comp["calibration"]
-    assert cal["runout_angle_deg"] == pytest.approx(31.03, abs=0.1)
-    assert 0.15 < cal["values"]["effects.friction.mu"] < 0.35
-    assert comp["ours"]["runout_angle_deg"] == pytest.approx(31.03, abs=0.75)
+    ab = cal["source"]["alphabeta"]
+    assert cal["source"]["target"] == "alphabeta" and ab["profile"] == "ABKot"
+    assert cal["target_runout_angle_deg"] == pytest.approx(ab["runout_angle_deg"])
+    assert cal["runout_angle_deg"] == pytest.approx(ab["runout_angle_deg"], abs=0.1)
     assert comp["footprint_overlap"]["jaccard"] > 0.4
     with rasterio.open(AVAFRAME / "avaKot" / "Inputs" / "avaKot.tif") as src:
         transform, crs, shape = src.transform, src.crs, src.shape
@@ -70,3 +93,4 @@ def test_example_scenes_point_at_the_shared_data(case):
     scene = load_scene(REPO / "examples" / f"{case}.toml")
     assert scene.model == "hazard" and scene.reference.directory.endswith("NullTest")
     assert scene.calibration.parameters == ("mu",) and scene.ensemble.members == 500
+    assert scene.calibration.target == "alphabeta"

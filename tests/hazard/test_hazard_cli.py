@@ -38,7 +38,10 @@ def _fails(capsys, argv, *fragments):
      ("only thickness_m can vary",)),
     (lambda d: (d["hazard"].pop("thalweg_points_m"), d.update(calibration={"target_runout_angle_deg": 20.0})),
      ("'calibration'", "needs a thalweg")),
-    (lambda d: d.update(calibration={}), ("calibration.target_runout_angle_deg", "missing")),
+    (lambda d: d.update(calibration={}), ("calibration.target", "missing")),
+    (lambda d: d.update(calibration={"target": "runout_angle"}), ("calibration.target_runout_angle_deg", "missing")),
+    (lambda d: d.update(calibration={"target": "alphabeta"}), ("calibration.ab_path", "missing")),
+    (lambda d: d.update(calibration={"target": "reference"}), ("'reference' needs a [reference]",)),
     (lambda d: (d["effects"].pop("turbulent_drag"), d.update(calibration={"parameters": ["mu", "drag"],
                                                                          "target_runout_angle_deg": 20.0})),
      ("'calibration.parameters'", "turbulent_drag")),
@@ -58,7 +61,8 @@ def test_bad_scenes_exit_2_with_one_line(tmp_path, dem, capsys, change, fragment
 def test_bad_options_exit_2(tmp_path, dem, capsys):
     scene = _scene_file(tmp_path, hazard_scene(dem))
     _fails(capsys, ["hazard", scene, "--members", "0"], "--members 0")
-    _fails(capsys, ["hazard", scene, "--release", "relKot"], "--release and --reference")
+    _fails(capsys, ["hazard", scene, "--release", "relKot"], "--release, --reference", "--avaframe DIR")
+    _fails(capsys, ["hazard", scene, "--calibrate", "reference"], "--calibrate")
     _fails(capsys, ["hazard", scene, "--avaframe", str(tmp_path)], "not both")
     _fails(capsys, ["hazard", "--avaframe", str(tmp_path)], "not an AvaFrame avalanche directory")
     _fails(capsys, ["hazard", "valley"], "runs hazard scenes")

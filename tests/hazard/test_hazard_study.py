@@ -146,7 +146,8 @@ def test_comparison_of_identical_fields_is_all_both(calibrated, dem, tmp_path):
 
 def test_member_runouts_equal_the_field_analysis(dem):
     """The runout of all members at once (HazardSetup.member_figures) equals ThalwegFrame.runout on each
-    member's field with the release as start; a member that does not move has no runout (NaN)."""
+    member's field (ana3AIMEC: the nodes above the threshold give both stations); a member that does not
+    move has no runout (NaN)."""
     from runout.hazard.evaluate import HazardSetup
 
     setup = HazardSetup(validate(hazard_scene(dem)))
@@ -155,9 +156,31 @@ def test_member_runouts_equal_the_field_analysis(dem):
     for m in range(3):
         nodes, speeds = ev.results.visits(m)
         hit = nodes[setup.pressure(speeds) > setup.threshold_kpa]
-        r = setup.frame.runout(hit, setup.release_nodes)
+        r = setup.frame.runout(hit)
         assert fig["runout_angle_deg"][m] == pytest.approx(r.runout_angle_deg, abs=1e-12)
         assert fig["s_start_m"][m] == r.s_start_m and fig["s_runout_m"][m] == r.s_runout_m
         assert fig["delta_z_m"][m] == pytest.approx(r.delta_z_m, abs=1e-9)
     assert np.isnan(fig["runout_angle_deg"][3]) and fig["end_reason"][3] == "stopped"
     assert fig["runout_length_m"][3] == 0.0
+
+
+def test_calibration_to_the_reference_says_so_first(calibrated, dem, tmp_path):
+    """target = 'reference': the study's first note (and the CLI's first line) says the agreement is
+    fitted; the target angle is the reference's runoutAngle."""
+    from runout.hazard.calibrate import FITTED_NOTE
+
+    _, summary, out = calibrated
+    ref = tmp_path / "ref"
+    (ref / "aimec").mkdir(parents=True)
+    with rasterio.open(out / "max_pressure_p50.tif") as src:
+        profile, values = src.profile, src.read(1)
+    with rasterio.open(ref / "own_ppr.tif", "w", **profile) as dst:
+        dst.write(values, 1)
+    (ref / "aimec" / "aimec_summary.json").write_text(json.dumps({"runoutAngle": 20.0, "sRunout": 900.0}))
+    data = hazard_scene(dem, mu=0.3, reference={"directory": str(ref)},
+                        calibration={"target": "reference", "mu_range": [0.2, 0.7], "scan_points": 11})
+    s2, _ = run_scene(validate(data), out_dir=tmp_path / "fitted", progress=False)
+    comp = s2["comparison"]
+    assert comp["notes"][0] == FITTED_NOTE and s2["notes"][0] == FITTED_NOTE
+    assert comp["calibration"]["target_runout_angle_deg"] == 20.0
+    assert comp["calibration"]["source"] == {"target": "reference", "reference": "ref"}

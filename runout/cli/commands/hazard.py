@@ -26,6 +26,12 @@ def configure(parser) -> None:
                         help="with --avaframe: reference result folder of reference/")
     parser.add_argument("--members", type=int, default=None, metavar="N", help="ensemble members (overrides the scene)")
     parser.add_argument("--no-calibration", action="store_true", help="skip the calibration of the scene")
+    parser.add_argument("--calibrate", default=None, choices=("alphabeta", "volume_class", "reference"),
+                        help="with --avaframe: how mu is chosen (default: alphabeta where the directory has "
+                             "pathAB, else volume_class; 'reference' fits to the result it is compared with "
+                             "and says so in the report's first line)")
+    parser.add_argument("--target-angle", type=float, default=None, metavar="DEG",
+                        help="with --avaframe: calibrate mu to this runout angle along path_aimec")
     parser.add_argument("--write-scene", default=None, metavar="FILE",
                         help="write the (built) scene as TOML to FILE and stop")
     parser.add_argument("--out", default=None, help="output directory (default: the scene's output.directory)")
@@ -48,13 +54,14 @@ def load(args):
 
         from runout.hazard.avaframe import avaframe_scene
 
+        calibrate = False if args.no_calibration else (args.calibrate or True)
         data = avaframe_scene(args.avaframe, release=args.release, reference=args.reference,
-                              members=args.members or 200, calibrate=not args.no_calibration)
+                              members=args.members or 200, calibrate=calibrate, target_angle_deg=args.target_angle)
         scene = validate(data, source=f"avaframe:{args.avaframe}", base_dir=Path(args.avaframe))
     else:
-        if args.release is not None or args.reference is not None:
-            raise InputError("--release and --reference choose files of an AvaFrame directory: use them with "
-                             "--avaframe DIR")
+        if args.release is not None or args.reference is not None or args.calibrate or args.target_angle:
+            raise InputError("--release, --reference, --calibrate and --target-angle build the scene of an "
+                             "AvaFrame directory: use them with --avaframe DIR (or edit the scene's [calibration])")
         scene = load_scene(args.scene, default=DEFAULT_SCENE)
     if scene.model != "hazard":
         raise InputError(f"{scene.source}: key 'model': {scene.model!r}: 'runout hazard' runs hazard scenes "
@@ -71,6 +78,19 @@ def load(args):
     return scene
 
 
+def _target_text(src: dict) -> str:
+    kind = src.get("target")
+    if kind == "alphabeta":
+        ab = src["alphabeta"]
+        return (f"alpha-beta ({ab['parameter_set']}, {ab['point']} = {ab['alpha_deg']:.2f} deg on profile "
+                f"{ab['profile']}): runout at s {ab['s_runout_m']:.1f} m of the thalweg")
+    if kind == "volume_class":
+        return f"release volume class {src['volume_class']} ({src['release_volume_m3']:.0f} m3), no fit"
+    if kind == "reference":
+        return f"the reference's own runout angle ({src.get('reference')})"
+    return "the given runout angle"
+
+
 def run(args) -> int:
     from runout.io.atomic import write_text
     from runout.run import run_scene
@@ -82,14 +102,21 @@ def run(args) -> int:
         return 0
     summary, out_dir = run_scene(scene, out_dir=args.out, progress=False)
     comp = summary["comparison"]
+    for note in comp.get("notes", []):
+        print(note)
     lines = [("members", summary["members"]), ("footprint width (m)", f"{summary['footprint_width_m']:.1f}")]
     cal = comp.get("calibration")
     if cal:
+        src = cal.get("source", {})
+        lines.append(("mu from", _target_text(src)))
         for key, value in cal["values"].items():
             lines.append((f"calibrated {key.rsplit('.', 1)[-1]}", f"{value:.6g}"))
-        lines.append(("main-path runout angle", f"{cal['runout_angle_deg']:.3f} deg (target "
-                                                f"{cal['target_runout_angle_deg']:.3f}, residual "
-                                                f"{cal['residual_deg']:+.3f})"))
+        if src.get("target") == "volume_class":
+            lines.append(("main-path runout angle", f"{cal['runout_angle_deg']:.3f} deg"))
+        else:
+            lines.append(("main-path runout angle", f"{cal['runout_angle_deg']:.3f} deg (target "
+                                                    f"{cal['target_runout_angle_deg']:.3f}, residual "
+                                                    f"{cal['residual_deg']:+.3f})"))
     if comp.get("ours"):
         lines.append(("runout angle (" + comp["compared_field"].replace("max_pressure_", "") + ")",
                       f"{comp['ours']['runout_angle_deg']:.3f} deg, s_runout {comp['ours']['s_runout_m']:.1f} m"))
