@@ -14,8 +14,10 @@ Bisection alone could lock onto such a jump. So:
 1. scan: ``scan_points`` values of mu over ``mu_range`` in one kernel call;
 2. every bracket where the angle crosses the target upwards (angle < target at the lower mu, >= at the
    upper) is refined by batched bisection (7 interior values per kernel call, the bracket shrinks 8x);
-3. the result is the evaluated mu with the smallest residual over all brackets (the smallest mu among
-   equally good ones: the longer runout). A bracket that ends on a jump reports its residual honestly.
+3. the result is the best trial of the lowest-mu bracket that converges (residual <= max(tolerance,
+   0.1 deg)): a crossing at a higher mu is a mass that barely leaves its release, whose angle the release
+   cells alone decide; without a converged bracket, the trial with the smallest residual overall. A
+   bracket that ends on a jump reports its residual honestly.
 
 A member that never exceeds the threshold in the band (it did not move, or left the thalweg's band)
 counts as an angle of +inf (too short a runout).
@@ -117,25 +119,35 @@ def calibrate_mu(setup, target_deg: float, mu_range=(0.05, 1.0), *, scan_points:
     f = a - target_deg
     trials = list(zip(grid, f, v))
     crossings = _upward(f)
+    first_good = None
     for k in crossings[:8]:
         lo, hi, flo, fhi = grid[k], grid[k + 1], f[k], f[k + 1]
+        bracket = [(lo, flo, v[k]), (hi, fhi, v[k + 1])]
         for _ in range(max_rounds):
             if min(abs(flo), abs(fhi)) <= tolerance_deg or hi - lo < 1e-6:
                 break
             pts = np.linspace(lo, hi, REFINE_POINTS + 2)[1:-1]
             ap, vp = _angles(setup, pts, fixed, history)
             fp = ap - target_deg
-            trials += list(zip(pts, fp, vp))
+            bracket += list(zip(pts, fp, vp))
             xs = np.concatenate([[lo], pts, [hi]])
             fs = np.concatenate([[flo], fp, [fhi]])
             j = _upward(fs)[0]
             lo, hi, flo, fhi = xs[j], xs[j + 1], fs[j], fs[j + 1]
-    # the refined bracket ends are among the trials; the best trial overall wins
+        trials += bracket
+        best_here = min(bracket, key=lambda c: (round(abs(c[1]), 9), c[0]))
+        if first_good is None and abs(best_here[1]) <= max(tolerance_deg, 0.1):
+            first_good = best_here
+    # the lowest-mu crossing that converged (a higher one is a trapped or barely moving mass whose
+    # release alone decides the angle); else the best trial overall
     cand = [(abs(fv), m, fv, vv) for m, fv, vv in trials if np.isfinite(fv)]
     if not cand:
         return {"mu": float("nan"), "runout_angle_deg": float("nan"), "residual_deg": float("nan"),
                 "max_speed_mps": float("nan"), "crossings": 0, "converged": False}
-    best = min(cand, key=lambda c: (round(c[0], 9), c[1]))
+    if first_good is not None:
+        best = (abs(first_good[1]), first_good[0], first_good[1], first_good[2])
+    else:
+        best = min(cand, key=lambda c: (round(c[0], 9), c[1]))
     return {"mu": float(best[1]), "runout_angle_deg": float(best[2] + target_deg), "residual_deg": float(best[2]),
             "max_speed_mps": float(best[3]), "crossings": int(len(crossings)),
             "converged": bool(len(crossings) > 0 and abs(best[2]) <= max(tolerance_deg, 0.1))}

@@ -19,7 +19,7 @@ from __future__ import annotations
 VOL_CLASS_SMALL_M3 = 25_000.0
 VOL_CLASS_MEDIUM_M3 = 60_000.0
 #: point-mass mu of the small, medium and large classes (see the module docstring)
-DEFAULT_CLASS_MU = (0.2449, 0.1870, 0.1688)
+DEFAULT_CLASS_MU = (0.2192, 0.1833, 0.1547)
 CLASSES = ("small", "medium", "large")
 
 

@@ -76,3 +76,28 @@ def energy_line_speed(x_from_top, mu: float, start_x: float = 60.0) -> np.ndarra
     V^2 / 2 = g (z(x0) - z(x)) - mu g (x - x0)."""
     v2 = 2 * G * (parabola_z(start_x) - parabola_z(x_from_top) - mu * (np.asarray(x_from_top) - start_x))
     return np.sqrt(np.maximum(v2, 0.0))
+
+
+def write_avaframe_case(root: Path, dem: Path, release_x=(40.0, 90.0), half_width=40.0) -> Path:
+    """An AvaFrame-style directory on the parabola DEM: Inputs/<dem>.tif, REL (a rectangle across the axis,
+    1 m thick), LINES/path_aimec.shp and pathAB.shp (the axis), no reference yet."""
+    import shutil
+
+    import shapefile
+
+    inputs = root / "Inputs"
+    for sub in ("REL", "LINES"):
+        (inputs / sub).mkdir(parents=True, exist_ok=True)
+    shutil.copy(dem, inputs / "dem.tif")
+    x0, x1 = (X0_MAP + v for v in release_x)
+    with shapefile.Writer(str(inputs / "REL" / "rel"), shapeType=shapefile.POLYGON) as w:
+        w.field("thickness", "N", decimal=2)
+        w.poly([[(x0, Y0_MAP - half_width), (x0, Y0_MAP + half_width), (x1, Y0_MAP + half_width),
+                 (x1, Y0_MAP - half_width), (x0, Y0_MAP - half_width)]])
+        w.record(1.0)
+    for name in ("path_aimec", "pathAB"):
+        with shapefile.Writer(str(inputs / "LINES" / name), shapeType=shapefile.POLYLINE) as w:
+            w.field("name", "C")
+            w.line([[(X0_MAP + 10.0, Y0_MAP), (X0_MAP + LENGTH - 10.0, Y0_MAP)]])
+            w.record(name)
+    return root

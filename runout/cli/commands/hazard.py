@@ -18,7 +18,13 @@ DEFAULT_SCENE = "hazard_parabola"
 
 def configure(parser) -> None:
     parser.add_argument("scene", nargs="?", default=None,
-                        help=f"hazard scene file or embedded scene (default: {DEFAULT_SCENE}; not with --avaframe)")
+                        help=f"hazard scene file or embedded scene (default: {DEFAULT_SCENE}; not with --avaframe), "
+                             "or 'validate' followed by AvaFrame case directories")
+    parser.add_argument("cases", nargs="*", default=[], metavar="CASE_DIR[=REFERENCE]",
+                        help="with 'validate': AvaFrame directories, cross-validated leave-one-out; "
+                             "=REFERENCE names a reference that is not a null test (compared with a warning)")
+    parser.add_argument("--models", default=None, metavar="LIST",
+                        help="with 'validate': comma-separated models (default: pointmass,pointmass-ab,alphabeta)")
     parser.add_argument("--avaframe", default=None, metavar="DIR",
                         help="build the scene from an AvaFrame avalanche directory (e.g. examples/avaframe/avaKot)")
     parser.add_argument("--release", default=None, metavar="NAME", help="with --avaframe: release file of Inputs/REL")
@@ -91,10 +97,56 @@ def _target_text(src: dict) -> str:
     return "the given runout angle"
 
 
+def run_validate(args) -> int:
+    """``runout hazard validate CASE_DIR[=REFERENCE]...``: the leave-one-out table (CSV and Markdown)."""
+    import datetime
+    import os
+    import time
+
+    from runout.errors import InputError
+    from runout.hazard.validate import MODELS, cross_validate, load_case, markdown_table, write_tables
+
+    if not args.cases:
+        raise InputError("runout hazard validate: give AvaFrame case directories (CASE_DIR[=REFERENCE] ...)")
+    from runout.scene.overrides import parse_overrides
+
+    names = tuple(m.strip() for m in args.models.split(",")) if args.models else MODELS
+    overrides = parse_overrides(args.set) if args.set else None
+    members = args.members or 100
+    cases = []
+    t = time.perf_counter()
+    for item in args.cases:
+        directory, _, ref = item.partition("=")
+        case = load_case(directory, ref or None, members, overrides)
+        if isinstance(case, str):
+            print(case)
+            continue
+        if case.warning:
+            print(case.warning)
+        cases.append(case)
+    if not cases:
+        raise InputError("runout hazard validate: no case with a usable reference")
+    print(f"validating {', '.join(c.name for c in cases)}: models {', '.join(names)}, {members} members")
+    rows = cross_validate(cases, names, members)
+    csv, md = write_tables(rows, args.out or "runout-hazard-validate")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(markdown_table(rows))
+    print(f"measured {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC, "
+          f"{time.perf_counter() - t:.0f} s, load {load:.1f}; tables: {csv}, {md}")
+    return 0
+
+
 def run(args) -> int:
     from runout.io.atomic import write_text
     from runout.run import run_scene
 
+    if args.scene == "validate":
+        return run_validate(args)
+    if args.cases:
+        from runout.errors import InputError
+
+        raise InputError(f"runout hazard: unexpected arguments {' '.join(args.cases)} (one scene; "
+                         "'validate' takes several case directories)")
     scene = load(args)
     if args.write_scene:
         write_text(args.write_scene, scene.to_toml())
