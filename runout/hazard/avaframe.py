@@ -136,7 +136,7 @@ def calibration_table(inputs: Path, calibrate, target_angle_deg, has_thalweg: bo
     if calibrate is True:
         kind = "runout_angle" if target_angle_deg is not None else \
             ("alphabeta" if ab and has_thalweg else "volume_class")
-    table = {"parameters": ["mu"], "target": kind}
+    table = {"parameters": ["mu"], "target": kind, "mu_range": [0.01, 1.0]}
     if kind == "alphabeta":
         if not ab:
             raise InputError(f"{inputs / 'LINES'}: no *AB*.shp profile for the alpha-beta target")

@@ -199,13 +199,60 @@ class HazardSetup:
 
         members = self.members(overrides, mass_factors)
         raw = run_members(members)
+        raw, bound = self.bounded_speeds(raw, overrides, members)
         if self.region_starts is not None:
             raw = merge_regions(raw, len(self.region_starts))
+            bound = bound.reshape(-1, len(self.region_starts)).max(axis=1)
         wide = widen(raw, self.terrain, self.width_m, self.release_nodes)
         wide = self.with_release_speeds(wide, overrides)
         self.evaluations += 1
         self.members_run += members.size
-        return Evaluation(results=wide, figures=self.member_figures(wide))
+        figures = self.member_figures(wide)
+        figures["max_speed_bound_mps"] = bound
+        kmax = self.kernel_max_speed
+        figures["kernel_max_speed_mps"] = kmax.reshape(-1, self.points_per_member).max(axis=1)
+        return Evaluation(results=wide, figures=figures)
+
+    def bounded_speeds(self, raw, overrides, members):
+        """Visit speeds capped by what the physics of the point allows; the per-member bound.
+
+        Two bounds of a point with Coulomb friction (mu >= 0) and turbulent drag g V²/(ξ h) (or c V²):
+        energy, V² <= 2 g (z0 - z) at a path node of elevation z below the start z0 (friction and drag
+        only dissipate); and the terminal speed on a vertical face without friction, V <= sqrt(ξ h)
+        (sqrt(g / c)): above it dV/dt = g sin θ - ... - g V²/(ξ h) < 0. Speeds above either come from
+        ``lift_off = "continue"`` holding a point on the surface across a convex break steeper than
+        ~60° with its horizontal velocity (the surface speed then grows with the slope: avaGar, 47 →
+        71 m/s over a 7 m drop, where energy allows 48.4 m/s); they are capped here (docs/hazard.md).
+        """
+        n = raw.size
+        per = self.points_per_member
+        bound = np.full(n, np.inf)
+        key = self.drag_key()
+        if key is not None and not key.endswith("C_kg_per_m"):
+            base = self.value(key)
+            h0 = self.value("effects.turbulent_drag.flow_height_m")
+            for m in range(n):
+                over = overrides[m // per]
+                k = float(over.get(key, base))
+                if key.endswith("xi_m_per_s2"):
+                    h = over.get("effects.turbulent_drag.flow_height_m", h0)
+                    bound[m] = math.sqrt(k * float(h)) if h is not None else np.inf
+                elif k > 0:
+                    bound[m] = math.sqrt(G / k)
+        nodes = np.asarray(raw.visit_nodes)
+        member = np.repeat(np.arange(n), np.diff(np.asarray(raw.visit_offsets)))
+        z = np.asarray(self.terrain.grid.at_node["topographic__elevation"], dtype=float)[nodes]
+        drop = np.maximum(raw.out[member, L.O_Z0] - z, 0.0)
+        cap = np.minimum(np.sqrt(2.0 * G * drop), bound[member])
+        speeds = np.minimum(np.asarray(raw.visit_speeds, dtype=float), np.nan_to_num(cap, nan=np.inf))
+        out = raw.out.copy()
+        self.kernel_max_speed = out[:, L.O_VMAX_ALL].copy()
+        vmax = np.zeros(n)
+        if speeds.size:
+            np.maximum.at(vmax, member, speeds)
+        out[:, L.O_VMAX] = np.minimum(out[:, L.O_VMAX], vmax)
+        out[:, L.O_VMAX_ALL] = np.minimum(out[:, L.O_VMAX_ALL], vmax)
+        return replace(raw, visit_speeds=speeds, out=out), bound
 
     def with_release_speeds(self, results, overrides):
         """The release nodes of every member get the speed of the snow leaving them (:mod:`releases`),

@@ -38,7 +38,7 @@ def member_rows(ensemble) -> tuple[list[str], list[list]]:
     """Header and rows of ``members.csv``."""
     figs = ensemble.evaluation.figures
     cols = ("runout_angle_deg", "s_runout_m", "delta_s_xy_m", "travel_angle_deg", "runout_length_m",
-            "max_speed_mps", "stop_time_s", "final_x_m", "final_y_m")
+            "max_speed_mps", "kernel_max_speed_mps", "max_speed_bound_mps", "stop_time_s", "final_x_m", "final_y_m")
     header = ["member", *ensemble.columns]
     if ensemble.mass_factors is not None:
         header.append("mass_factor")

@@ -86,3 +86,33 @@ def test_release_nodes_carry_the_speed_of_the_snow_leaving_them(dem, tmp_path):
     run = setup.frame.runout(hit)
     assert run.s_start_m == float(u.min())    # the thalweg runs along the axis from u = 0: s = u
     assert ev.figures["s_start_m"][0] == run.s_start_m
+
+
+def test_speeds_above_the_physical_bounds_are_capped(dem, tmp_path):
+    """A visit faster than energy allows (V² > 2 g (z0 - z)) or than the frictionless terminal speed on a
+    vertical face (sqrt(g / c) for the drag c V²) is capped to the bound; slower visits are kept."""
+    from runout.pointmass import layout as L
+    from runout.pointmass.model import MemberResults
+
+    c = 0.004                                              # terminal speed on a vertical face 49.5 m/s
+    rel = _rectangles(tmp_path / "b", [(40, 90, -40, 40)])
+    setup = _setup(dem, rel)
+    setup.pm = setup.pm.with_values({"effects.turbulent_drag.c_per_unit_mass_per_m": c})
+    x, y = setup.terrain.node_xy()
+    z = np.asarray(setup.terrain.grid.at_node["topographic__elevation"], float)
+    on_axis = np.flatnonzero(np.abs(y - Y0_MAP) < 0.5 * DX)
+    a, b, d = (on_axis[np.argmin(np.abs(x[on_axis] - X0_MAP - u))] for u in (100.0, 300.0, 800.0))
+    z0 = float(z[a]) + 10.0                                 # the start, 10 m above node a
+    out = np.zeros((1, L.N_OUT))
+    out[0, L.O_Z0] = z0
+    out[0, L.O_VMAX] = out[0, L.O_VMAX_ALL] = 90.0
+    raw = MemberResults(out=out, visit_offsets=np.array([0, 3]), visit_nodes=np.array(sorted([a, b, d])),
+                        visit_speeds=np.array([30.0, 90.0, 5.0]), records=None, counters=None,
+                        n_nodes=x.size)
+    capped, bound = setup.bounded_speeds(raw, [{}], None)
+    assert bound[0] == pytest.approx(math.sqrt(G / c))
+    v = capped.visit_speeds
+    assert v[0] == pytest.approx(math.sqrt(2 * G * 10.0))   # energy: 14.0 m/s 10 m below the start
+    assert v[1] == pytest.approx(math.sqrt(G / c))           # terminal speed (energy would allow more)
+    assert v[2] == 5.0                                        # within both bounds: unchanged
+    assert capped.out[0, L.O_VMAX] == pytest.approx(math.sqrt(G / c))
