@@ -7,6 +7,7 @@ reference with ana3AIMEC's definitions along ``path_aimec`` (:mod:`runout.analys
 * runout-angle error: ours − the reference's ``runoutAngle`` (degrees; AIMEC start and runout stations
   from the cells above 1 kPa);
 * runout-distance error: our s_runout − the reference's ``sRunout`` (m, along the thalweg);
+* start error: our s_start − the reference's (sRunout − ΔS_xy): where the mapped area begins;
 * footprint IoU: intersection over union of the cells above 1 kPa (the reference's ppr put on our grid,
   nearest neighbour).
 
@@ -185,16 +186,19 @@ def score(case, prediction, theirs) -> dict:
     if isinstance(prediction, dict):
         run = prediction["runout"]
         return {"runout_angle_deg": run["runout_angle_deg"], "s_runout_m": run["s_runout_m"],
+                "start_error_m": run["s_start_m"] - (ref["sRunout"] - ref.get("deltaSXY", float("nan"))),
                 "angle_error_deg": run["runout_angle_deg"] - ref["runoutAngle"],
                 "distance_error_m": run["s_runout_m"] - ref["sRunout"], "iou": float("nan")}
     setup = case.setup
     hit = np.flatnonzero(np.nan_to_num(prediction, nan=-np.inf) > setup.threshold_kpa)
     try:
         run = setup.frame.runout(hit, threshold=setup.threshold_kpa)
-        angle, s_run = run.runout_angle_deg, run.s_runout_m
+        angle, s_run, s_start = run.runout_angle_deg, run.s_runout_m, run.s_start_m
     except ValueError:
-        angle = s_run = float("nan")
-    return {"runout_angle_deg": angle, "s_runout_m": s_run, "angle_error_deg": angle - ref["runoutAngle"],
+        angle = s_run = s_start = float("nan")
+    return {"runout_angle_deg": angle, "s_runout_m": s_run,
+            "start_error_m": s_start - (ref["sRunout"] - ref.get("deltaSXY", float("nan"))),
+            "angle_error_deg": angle - ref["runoutAngle"],
             "distance_error_m": s_run - ref["sRunout"],
             "iou": footprint_iou(prediction, theirs, setup.terrain.cell_size_m ** 2, setup.threshold_kpa)}
 
@@ -239,7 +243,7 @@ def cross_validate(cases: list, model_names=MODELS, members: int = 100, log=prin
 
 COLUMNS = ("case", "reference", "sim_type", "volume_class", "model", "mu", "mu_from", "reference_angle_deg",
            "runout_angle_deg", "angle_error_deg", "reference_s_runout_m", "s_runout_m", "distance_error_m",
-           "iou", "warning", "wall_s")
+           "start_error_m", "iou", "warning", "wall_s")
 
 
 def _f(v, fmt):
@@ -249,14 +253,15 @@ def _f(v, fmt):
 def markdown_table(rows: list[dict]) -> str:
     """The table as Markdown, with the mean absolute errors and mean IoU per model."""
     lines = ["| case | reference | model | mu (from) | angle ours / ref (deg) | Δ angle (deg) | "
-             "s_runout ours / ref (m) | Δ s (m) | IoU > 1 kPa |", "|---|---|---|---|---|---|---|---|---|"]
+             "s_runout ours / ref (m) | Δ s (m) | Δ start (m) | IoU > 1 kPa |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         ref = r["reference"] + (" ⚠" if r["warning"] else "")
         mu = f"{_f(r['mu'], '.4f')} ({r['mu_from']})" if math.isfinite(r["mu"]) else r["mu_from"]
         lines.append(f"| {r['case']} | {ref} | {r['model']} | {mu} | {_f(r['runout_angle_deg'], '.2f')} / "
                      f"{r['reference_angle_deg']:.2f} | {_f(r['angle_error_deg'], '+.2f')} | "
                      f"{_f(r['s_runout_m'], '.0f')} / {r['reference_s_runout_m']:.0f} | "
-                     f"{_f(r['distance_error_m'], '+.0f')} | {_f(r['iou'], '.2f')} |")
+                     f"{_f(r['distance_error_m'], '+.0f')} | {_f(r['start_error_m'], '+.0f')} | "
+                     f"{_f(r['iou'], '.2f')} |")
     lines += ["", "| model | cases | mean abs Δ angle (deg) | mean abs Δ s (m) | mean IoU |", "|---|---|---|---|---|"]
     for name in dict.fromkeys(r["model"] for r in rows):
         sel = [r for r in rows if r["model"] == name]

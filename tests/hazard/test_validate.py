@@ -33,7 +33,7 @@ def _reference(case_dir, mu):
     setup.terrain.write_geotiff(np.nan_to_num(field, nan=0.0), ref / "rel_0_C_M_null_dfa_ppr.tif")
     run = setup.frame.runout(np.flatnonzero(np.nan_to_num(field) > 1.0))
     (ref / "aimec" / "aimec_summary.json").write_text(json.dumps(
-        {"runoutAngle": run.runout_angle_deg, "sRunout": run.s_runout_m}))
+        {"runoutAngle": run.runout_angle_deg, "sRunout": run.s_runout_m, "deltaSXY": run.delta_s_xy_m}))
 
 
 @pytest.fixture(scope="module")
@@ -66,6 +66,7 @@ def test_leave_one_out_recovers_a_shared_mu(cases, tmp_path, capsys):
         assert abs(float(r["angle_error_deg"])) < 0.3           # 4 members spread mu by +-0.02, xi, thickness
         assert abs(float(r["distance_error_m"])) < 40.0
         assert float(r["iou"]) > 0.8
+        assert abs(float(r["start_error_m"])) <= 5.0           # both start at the release top
     assert (out / "validate.md").read_text().startswith("| case | reference | model |")
 
 
