@@ -105,7 +105,7 @@ def resample_line(xy, step_m: float = 10.0) -> tuple[np.ndarray, np.ndarray, np.
     if len(xy) < 2:
         raise InputError("an alpha-beta path needs at least two distinct vertices")
     cum = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
-    n = int(math.ceil(cum[-1] / step_m)) + 1
+    n = math.ceil(cum[-1] / step_m) + 1
     s = np.linspace(0.0, cum[-1], n)
     return s, np.interp(s, cum, xy[:, 0]), np.interp(s, cum, xy[:, 1])
 

@@ -14,7 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
-from runout.analysis.alphabeta import alpha_beta_on_terrain, parameter_set, read_lines, read_points
+from runout.analysis.alphabeta import (
+    alpha_beta_on_terrain,
+    parameter_set,
+    read_lines,
+    read_points,
+)
 from runout.errors import InputError
 
 

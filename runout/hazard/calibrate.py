@@ -149,7 +149,7 @@ def calibrate_mu(setup, target_deg: float, mu_range=(0.05, 1.0), *, scan_points:
     else:
         best = min(cand, key=lambda c: (round(c[0], 9), c[1]))
     return {"mu": float(best[1]), "runout_angle_deg": float(best[2] + target_deg), "residual_deg": float(best[2]),
-            "max_speed_mps": float(best[3]), "crossings": int(len(crossings)),
+            "max_speed_mps": float(best[3]), "crossings": len(crossings),
             "converged": bool(len(crossings) > 0 and abs(best[2]) <= max(tolerance_deg, 0.1))}
 
 
@@ -209,7 +209,12 @@ def ab_target(setup, section) -> dict:
     (``ab_point``) projected onto the thalweg; the angle with ana3AIMEC's definitions from the top of the
     release on the thalweg (:func:`runout.analysis.alphabeta_case.ab_runout_on_thalweg`).
     """
-    from runout.analysis.alphabeta import alpha_beta_on_terrain, parameter_set, read_lines, read_points
+    from runout.analysis.alphabeta import (
+        alpha_beta_on_terrain,
+        parameter_set,
+        read_lines,
+        read_points,
+    )
     from runout.analysis.alphabeta_case import ab_runout_on_thalweg
     from runout.errors import InputError
 

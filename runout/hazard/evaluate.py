@@ -52,9 +52,9 @@ class HazardSetup:
     """
 
     def __init__(self, scene):
-        from runout.hazard.footprint import release_width_m
         from runout.analysis.frame import ThalwegFrame
         from runout.analysis.thalweg import Thalweg
+        from runout.hazard.footprint import release_width_m
         from runout.pointmass.inputs import build_start
         from runout.pointmass.simulation import model_from_scene
 

@@ -29,9 +29,9 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -252,8 +252,9 @@ def _f(v, fmt):
 
 def markdown_table(rows: list[dict]) -> str:
     """The table as Markdown, with the mean absolute errors and mean IoU per model."""
-    lines = ["| case | reference | model | mu (from) | angle ours / ref (deg) | Δ angle (deg) | "
-             "s_runout ours / ref (m) | Δ s (m) | Δ start (m) | IoU > 1 kPa |", "|---|---|---|---|---|---|---|---|---|---|"]
+    header = ("| case | reference | model | mu (from) | angle ours / ref (deg) | Δ angle (deg) | "
+              "s_runout ours / ref (m) | Δ s (m) | Δ start (m) | IoU > 1 kPa |")
+    lines = [header, "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         ref = r["reference"] + (" ⚠" if r["warning"] else "")
         mu = f"{_f(r['mu'], '.4f')} ({r['mu_from']})" if math.isfinite(r["mu"]) else r["mu_from"]
@@ -268,7 +269,7 @@ def markdown_table(rows: list[dict]) -> str:
         a = np.array([r["angle_error_deg"] for r in sel], float)
         d = np.array([r["distance_error_m"] for r in sel], float)
         iou = np.array([r["iou"] for r in sel], float)
-        mean = lambda v: float(np.nanmean(np.abs(v))) if np.isfinite(v).any() else float("nan")  # noqa: E731
+        mean = lambda v: float(np.nanmean(np.abs(v))) if np.isfinite(v).any() else float("nan")
         lines.append(f"| {name} | {len(sel)} | {_f(mean(a), '.2f')} | {_f(mean(d), '.0f')} | "
                      f"{_f(float(np.nanmean(iou)) if np.isfinite(iou).any() else float('nan'), '.2f')} |")
     warned = sorted({r["reference"] + ": " + r["warning"] for r in rows if r["warning"]})

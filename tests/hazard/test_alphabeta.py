@@ -7,13 +7,18 @@ import math
 
 import numpy as np
 import pytest
+from hz_scenes import AVAFRAME
 
-from runout.analysis.alphabeta import (PARAMETER_SETS, Profile, alpha_beta, beta_index, crossing_s,
-                                       quadratic_fit)
+from runout.analysis.alphabeta import (
+    PARAMETER_SETS,
+    Profile,
+    alpha_beta,
+    beta_index,
+    crossing_s,
+    quadratic_fit,
+)
 from runout.cli.main import main
 from runout.errors import InputError
-
-from hz_scenes import AVAFRAME
 
 #: the parabola z = A s^2 + B s + C down to its vertex at s = 2000 m (slope 45 deg at the top)
 A, B, C, DS = 2.5e-4, -1.0, 1000.0, 10.0

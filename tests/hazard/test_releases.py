@@ -8,8 +8,16 @@ import math
 import numpy as np
 import pytest
 import shapefile
+from hz_scenes import (
+    DX,
+    X0_MAP,
+    Y0_MAP,
+    G,
+    hazard_scene,
+    parabola_z,
+    write_parabola_dem,
+)
 
-from hz_scenes import DX, G, X0_MAP, Y0_MAP, hazard_scene, parabola_z, write_parabola_dem
 from runout.scene.load import validate
 
 
@@ -51,7 +59,7 @@ def test_two_releases_start_two_points(dem, tmp_path):
     ev = setup.evaluate([{}, {"effects.friction.mu": 0.45}])
     x, y = setup.terrain.node_xy()
     for m in range(2):
-        nodes, speeds = ev.results.visits(m)
+        nodes, _ = ev.results.visits(m)
         at = np.abs(x[nodes] - (X0_MAP + 400.0)) < 0.5 * DX
         assert np.any(at & (np.abs(y[nodes] - Y0_MAP - 80.0) < DX))
         assert np.any(at & (np.abs(y[nodes] - Y0_MAP + 80.0) < DX))
@@ -68,7 +76,7 @@ def test_release_nodes_carry_the_speed_of_the_snow_leaving_them(dem, tmp_path):
     mu = 0.4
     setup = _setup(dem, rel, mu=mu)
     (reg,) = setup.regions
-    x, y = setup.terrain.node_xy()
+    x, _ = setup.terrain.node_xy()
     u = x[reg.nodes] - X0_MAP
     du = 0.01
     exact = float(np.mean((parabola_z(u - du) - parabola_z(u + du)) / (2 * du)))

@@ -9,8 +9,8 @@ import json
 
 import numpy as np
 import pytest
-
 from hz_scenes import ZERO_VISCOUS, write_avaframe_case, write_parabola_dem
+
 from runout.cli.main import main
 
 MU_TRUE = 0.35

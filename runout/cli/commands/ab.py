@@ -52,7 +52,12 @@ def run(args) -> int:
     import json
     from pathlib import Path
 
-    from runout.analysis.alphabeta import alpha_beta_on_terrain, parameter_set, read_lines, read_points
+    from runout.analysis.alphabeta import (
+        alpha_beta_on_terrain,
+        parameter_set,
+        read_lines,
+        read_points,
+    )
     from runout.analysis.alphabeta_case import ab_for_avaframe
     from runout.analysis.alphabeta_figure import plot_profile
     from runout.errors import InputError
@@ -72,8 +77,8 @@ def run(args) -> int:
         from runout.scene.terrain import build_terrain
 
         if target.is_dir():
-            from runout.analysis.alphabeta_case import avaframe_ab_inputs
             import dem_terrains
+            from runout.analysis.alphabeta_case import avaframe_ab_inputs
 
             terrain = dem_terrains.read_dem(avaframe_ab_inputs(target)[0])
         else:

@@ -104,7 +104,13 @@ def run_validate(args) -> int:
     import time
 
     from runout.errors import InputError
-    from runout.hazard.validate import MODELS, cross_validate, load_case, markdown_table, write_tables
+    from runout.hazard.validate import (
+        MODELS,
+        cross_validate,
+        load_case,
+        markdown_table,
+        write_tables,
+    )
 
     if not args.cases:
         raise InputError("runout hazard validate: give AvaFrame case directories (CASE_DIR[=REFERENCE] ...)")
@@ -131,7 +137,7 @@ def run_validate(args) -> int:
     csv, md = write_tables(rows, args.out or "runout-hazard-validate")
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(markdown_table(rows))
-    print(f"measured {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC, "
+    print(f"measured {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC, "
           f"{time.perf_counter() - t:.0f} s, load {load:.1f}; tables: {csv}, {md}")
     return 0
 
