@@ -205,7 +205,7 @@ def calibrate_mu_drag(setup, drag_key: str, target_deg: float, target_speed: flo
 def ab_target(setup, section) -> dict:
     """The runout angle along the thalweg of the alpha-beta runout point (``calibration.ab_*``).
 
-    The profile line of ``ab_path`` whose top is nearest the release centroid; the α point
+    The profile line of ``ab_path`` that passes nearest the release centroid; the α point
     (``ab_point``) projected onto the thalweg; the angle with ana3AIMEC's definitions from the top of the
     release on the thalweg (:func:`runout.analysis.alphabeta_case.ab_runout_on_thalweg`).
     """
@@ -219,9 +219,7 @@ def ab_target(setup, section) -> dict:
     from runout.errors import InputError
 
     lines = read_lines(section.ab_path)
-    x0, y0 = setup.start.x_m, setup.start.y_m
-    name, xy = min(lines, key=lambda item: min(np.hypot(item[1][0, 0] - x0, item[1][0, 1] - y0),
-                                              np.hypot(item[1][-1, 0] - x0, item[1][-1, 1] - y0)))
+    name, xy = min(lines, key=lambda item: _distance_to_line(item[1], setup.start.x_m, setup.start.y_m))
     split = read_points(section.ab_split_point) if section.ab_split_point is not None else None
     ((_, res),) = alpha_beta_on_terrain(setup.terrain, [(name, xy)], parameter_set(section.ab_parameters),
                                         split_points=split)
@@ -232,6 +230,14 @@ def ab_target(setup, section) -> dict:
     return {"profile": name, "parameter_set": res.parameter_set, "point": section.ab_point,
             "beta_deg": res.beta_deg, "alpha_deg": res.points[section.ab_point]["angle_deg"],
             "s_on_profile_m": res.points[section.ab_point]["s_m"], **on}
+
+
+def _distance_to_line(xy, x: float, y: float) -> float:
+    """Horizontal distance of a point from a polyline (its nearest point, ends included)."""
+    a, d = xy[:-1, :2], np.diff(xy[:, :2], axis=0)
+    t = np.clip(((x - a[:, 0]) * d[:, 0] + (y - a[:, 1]) * d[:, 1]) / np.maximum((d ** 2).sum(axis=1), 1e-300),
+                0.0, 1.0)
+    return float(np.min(np.hypot(a[:, 0] + t * d[:, 0] - x, a[:, 1] + t * d[:, 1] - y)))
 
 
 def run_calibration(setup, section, reference=None) -> Calibration:

@@ -97,7 +97,7 @@ CALIBRATION = Table({
                      "answer, said in the report's first line); default: runout_angle when "
                      "target_runout_angle_deg is given", choices=TARGETS, optional=True),
     "ab_path": FilePath("alpha-beta profile line(s) (AvaFrame Inputs/LINES/pathAB.shp, or GeoJSON); the "
-                        "line whose top is nearest the release is used", suffixes=(".shp", ".geojson", ".json"),
+                        "line passing nearest the release centroid is used", suffixes=(".shp", ".geojson", ".json"),
                         optional=True),
     "ab_split_point": FilePath("split point shapefile (AvaFrame Inputs/POINTS/splitPoint.shp)",
                                suffixes=(".shp",), optional=True),

@@ -166,7 +166,7 @@ def test_member_runouts_equal_the_field_analysis(dem):
 
 def test_calibration_to_the_reference_says_so_first(calibrated, dem, tmp_path):
     """target = 'reference': the study's first note (and the CLI's first line) says the agreement is
-    fitted; the target angle is the reference's runoutAngle."""
+    fitted; the target angle is the reference's runoutAngle; a res reference adds the warning."""
     from runout.hazard.calibrate import FITTED_NOTE
 
     _, summary, out = calibrated
@@ -174,7 +174,7 @@ def test_calibration_to_the_reference_says_so_first(calibrated, dem, tmp_path):
     (ref / "aimec").mkdir(parents=True)
     with rasterio.open(out / "max_pressure_p50.tif") as src:
         profile, values = src.profile, src.read(1)
-    with rasterio.open(ref / "own_ppr.tif", "w", **profile) as dst:
+    with rasterio.open(ref / "rel_1a2b_C_L_res_dfa_ppr.tif", "w", **profile) as dst:   # a res run
         dst.write(values, 1)
     (ref / "aimec" / "aimec_summary.json").write_text(json.dumps({"runoutAngle": 20.0, "sRunout": 900.0}))
     data = hazard_scene(dem, mu=0.3, reference={"directory": str(ref)},
@@ -182,5 +182,6 @@ def test_calibration_to_the_reference_says_so_first(calibrated, dem, tmp_path):
     s2, _ = run_scene(validate(data), out_dir=tmp_path / "fitted", progress=False)
     comp = s2["comparison"]
     assert comp["notes"][0] == FITTED_NOTE and s2["notes"][0] == FITTED_NOTE
+    assert comp["notes"][1].startswith("WARNING: reference ref is a res simulation")   # named in the scene
     assert comp["calibration"]["target_runout_angle_deg"] == 20.0
     assert comp["calibration"]["source"] == {"target": "reference", "reference": "ref"}
