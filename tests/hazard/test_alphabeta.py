@@ -100,3 +100,32 @@ def test_ab_command_on_avakot(tmp_path, capsys):
     assert pts["alpha+1sd"]["s_m"] < pts["alpha"]["s_m"] < pts["alpha-1sd"]["s_m"] < pts["alpha-2sd"]["s_m"]
     assert (out / "ab_profile_ABKot.png").stat().st_size > 10_000
     assert (out / "ab_points.csv").read_text().count("\n") == 5
+
+
+@pytest.mark.parametrize("case", ["avaKot", "avaGar"])
+def test_agrees_with_avaframe_com2ab(case):
+    """Against AvaFrame 2.1's own com2AB on the same inputs (tests/hazard/avaframe_com2ab.json, made by
+    benchmarks/avaframe_com2ab.py): beta and alpha within 0.05 deg (its profile is interpolated
+    bilinearly, ours bicubically); its runout station is the last profile point before the crossing,
+    ours the interpolated crossing: ours lies 0-10 m (one resampling step; 2 m more allowed for the
+    different profile interpolation) beyond; the same alpha_j
+    lines leave the profile."""
+    from pathlib import Path
+
+    from runout.analysis.alphabeta_case import ab_for_avaframe
+
+    ref = json.loads((Path(__file__).parent / "avaframe_com2ab.json").read_text())["profiles"]
+    _, results = ab_for_avaframe(AVAFRAME / case)
+    theirs = [v for k, v in ref.items() if k.startswith(case + ":")]
+    assert len(results) == len(theirs)
+    for (_, ours), th in zip(results, theirs):
+        assert ours.beta_deg == pytest.approx(th["beta"], abs=0.05)
+        assert ours.alpha_deg == pytest.approx(th["alpha"], abs=0.05)
+        assert ours.s_beta_m == pytest.approx(th["s_beta"], abs=10.0)
+        for key, tkey in (("alpha", "s_alpha"), ("alpha+1sd", "s_alphaP1SD"), ("alpha-1sd", "s_alphaM1SD"),
+                          ("alpha-2sd", "s_alphaM2SD")):
+            s_ours, s_theirs = ours.points[key]["s_m"], th[tkey]
+            if s_theirs is None:
+                assert math.isnan(s_ours)
+            else:
+                assert 0.0 <= s_ours - s_theirs <= 10.0 + 2.0
