@@ -113,6 +113,16 @@ def plot_hazard_map(setup, fields: dict, theirs, comparison: dict, nominal_run, 
         ax.plot(p[0], p[1], marker="X", color="#0050d0", markersize=10, zorder=7, markeredgecolor="w")
         handles.append(Line2D([], [], marker="X", color="#0050d0", linestyle="none", markersize=9,
                               label=f"reference runout point ({r.get('runoutAngle', float('nan')):.2f} deg)"))
+    ab = ((comparison.get("calibration") or {}).get("source") or {}).get("alphabeta")
+    if ab is not None and setup.thalweg is not None and np.isfinite(ab["s_runout_m"]):
+        p = setup.thalweg.point_at([ab["s_runout_m"]])[0]
+        ax.plot(p[0], p[1], marker="D", color="#e0a000", markersize=8, zorder=7, markeredgecolor="k")
+        handles.append(Line2D([], [], marker="D", color="#e0a000", linestyle="none", markersize=7,
+                              markeredgecolor="k",
+                              label=f"alpha-beta target ({ab['point']} {ab['alpha_deg']:.2f} deg, {ab['parameter_set']})"))
+    notes = comparison.get("notes") or []
+    if notes:
+        fig.suptitle("\n".join(notes), fontsize=7, color="#a00000")
     fig.legend(handles=handles, loc="outside lower center", ncols=2, fontsize=7, framealpha=0.85)
     ax.set_xlim(view[0], view[1])
     ax.set_ylim(view[2], view[3])
