@@ -185,3 +185,19 @@ def test_calibration_to_the_reference_says_so_first(calibrated, dem, tmp_path):
     assert comp["notes"][1].startswith("WARNING: reference ref is a res simulation")   # named in the scene
     assert comp["calibration"]["target_runout_angle_deg"] == 20.0
     assert comp["calibration"]["source"] == {"target": "reference", "reference": "ref"}
+
+
+def test_volume_class_target_takes_mu_from_the_class(dem, tmp_path):
+    """target = 'volume_class': no search; mu of the release's class (com1DFA's samosATAuto bounds
+    25 000 and 60 000 m3), evaluated once."""
+    from runout.hazard.friction_sets import class_mu, volume_class
+
+    assert [volume_class(v) for v in (24_999.0, 25_000.0, 59_999.0, 60_000.0)] == \
+        ["small", "medium", "medium", "large"]
+    assert class_mu(70_000.0, (0.3, 0.2, 0.1)) == 0.1
+    data = hazard_scene(dem, mu=0.3, calibration={"target": "volume_class", "volume_class_mu": [0.41, 0.3, 0.2]})
+    summary, _ = run_scene(validate(data), out_dir=tmp_path, progress=False)
+    cal = summary["comparison"]["calibration"]
+    assert cal["source"]["target"] == "volume_class" and cal["source"]["volume_class"] == "small"
+    assert cal["values"]["effects.friction.mu"] == 0.41 and cal["evaluations"] == 1
+    assert summary["comparison"]["notes"] == []
