@@ -13,10 +13,11 @@ reference with ana3AIMEC's definitions along ``path_aimec`` (:mod:`runout.analys
 
 Models (:data:`MODELS`; a model is a :class:`ValidationModel`, see there how the flow model plugs in):
 
-* ``pointmass``: the point-mass ensemble with mu *transferred* from the other cases: every case's mu is
-  fitted to its own reference once (main path, :func:`runout.hazard.calibrate.calibrate_mu`); the left-out
-  case gets the median of the fitted mu of the other cases of its release volume class (com1DFA's
-  samosATAuto classes, :mod:`runout.hazard.friction_sets`), or of all other cases when none shares it;
+* ``pointmass``: the point-mass ensemble with mu *transferred* from the other cases: every null-test
+  case's mu is fitted to its own reference once (main path, :func:`runout.hazard.calibrate.calibrate_mu`);
+  the left-out case gets the median of the fitted mu of the other null-test cases of its release volume
+  class (com1DFA's samosATAuto classes, :mod:`runout.hazard.friction_sets`), or of all of them when none
+  shares it (a named res/ent case is predicted, never fitted on);
 * ``pointmass-ab``: no fit to any reference: mu calibrated to the α–β runout point of the case's own
   ``pathAB`` profile (AvaFrame com3Hybrid's idea);
 * ``alphabeta``: the α–β runout point itself (angle and distance only, no footprint).
@@ -214,14 +215,15 @@ def cross_validate(cases: list, model_names=MODELS, members: int = 100, log=prin
     for name in model_names:
         model = registry[name]
         if model.fit is not None:
-            for case in cases:
+            for case in [c for c in cases if c.warning is None]:
                 t = time.perf_counter()
                 case.fit[name] = model.fit(case)
                 log(f"  fit {name} on {case.name}: {case.fit[name]} ({time.perf_counter() - t:.1f} s)")
     rows = []
     for case in cases:
         theirs = resample_to_terrain(case.reference.ppr_path, case.setup.terrain, "nearest")
-        training = [c for c in cases if c is not case]
+        # fitted only on null-test references: a named res/ent case is predicted, never learnt from
+        training = [c for c in cases if c is not case and c.warning is None]
         for name in model_names:
             model = registry[name]
             t = time.perf_counter()
