@@ -88,3 +88,26 @@ def test_non_null_case_is_left_out_unless_named(cases, tmp_path, capsys):
     captured = capsys.readouterr()
     assert "res_case: left out: no null-test reference" in captured.out
     assert "give at least two" in captured.err and "\n" not in captured.err.strip()
+
+
+def test_named_non_null_case_is_predicted_not_learnt_from(cases, tmp_path, capsys):
+    """Named (DIR=REFERENCE), a res case takes part with the warning on its rows, and is not in the
+    training set of the others."""
+    import shutil
+
+    other = cases[0].parent / "res_named"
+    if not other.exists():
+        shutil.copytree(cases[0], other)
+        shutil.move(other / "reference" / "case0NullTest", other / "reference" / "case0ResTest")
+        p = next((other / "reference" / "case0ResTest").glob("*_ppr.tif"))
+        p.rename(p.with_name("rel_0_C_M_res_dfa_ppr.tif"))
+    out = tmp_path / "v"
+    code = main(["hazard", "validate", f"{other}=case0ResTest", str(cases[1]), str(cases[2]), "--models",
+                 "pointmass", "--members", "2", "--out", str(out), "--set", ZERO_VISCOUS])
+    assert code == 0
+    assert capsys.readouterr().out.startswith("WARNING: reference case0ResTest is a res simulation")
+    with (out / "validate.csv").open() as fh:
+        rows = {r["case"]: r for r in csv.DictReader(fh)}
+    assert rows["res_named"]["warning"].startswith("WARNING") and rows["res_named"]["sim_type"] == "res"
+    assert rows["res_named"]["mu_from"] == "median of 2 same-class case(s)"
+    assert rows["case1"]["mu_from"] == "median of 1 same-class case(s)"      # case2 only, not res_named
