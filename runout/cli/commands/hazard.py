@@ -18,7 +18,13 @@ DEFAULT_SCENE = "hazard_parabola"
 
 def configure(parser) -> None:
     parser.add_argument("scene", nargs="?", default=None,
-                        help=f"hazard scene file or embedded scene (default: {DEFAULT_SCENE}; not with --avaframe)")
+                        help=f"hazard scene file or embedded scene (default: {DEFAULT_SCENE}; not with --avaframe), "
+                             "or 'validate' followed by AvaFrame case directories")
+    parser.add_argument("cases", nargs="*", default=[], metavar="CASE_DIR[=REFERENCE]",
+                        help="with 'validate': AvaFrame directories, cross-validated leave-one-out; "
+                             "=REFERENCE names a reference that is not a null test (compared with a warning)")
+    parser.add_argument("--models", default=None, metavar="LIST",
+                        help="with 'validate': comma-separated models (default: pointmass,pointmass-ab,alphabeta)")
     parser.add_argument("--avaframe", default=None, metavar="DIR",
                         help="build the scene from an AvaFrame avalanche directory (e.g. examples/avaframe/avaKot)")
     parser.add_argument("--release", default=None, metavar="NAME", help="with --avaframe: release file of Inputs/REL")
@@ -26,6 +32,12 @@ def configure(parser) -> None:
                         help="with --avaframe: reference result folder of reference/")
     parser.add_argument("--members", type=int, default=None, metavar="N", help="ensemble members (overrides the scene)")
     parser.add_argument("--no-calibration", action="store_true", help="skip the calibration of the scene")
+    parser.add_argument("--calibrate", default=None, choices=("alphabeta", "volume_class", "reference"),
+                        help="with --avaframe: how mu is chosen (default: alphabeta where the directory has "
+                             "pathAB, else volume_class; 'reference' fits to the result it is compared with "
+                             "and says so in the report's first line)")
+    parser.add_argument("--target-angle", type=float, default=None, metavar="DEG",
+                        help="with --avaframe: calibrate mu to this runout angle along path_aimec")
     parser.add_argument("--write-scene", default=None, metavar="FILE",
                         help="write the (built) scene as TOML to FILE and stop")
     parser.add_argument("--out", default=None, help="output directory (default: the scene's output.directory)")
@@ -48,13 +60,14 @@ def load(args):
 
         from runout.hazard.avaframe import avaframe_scene
 
+        calibrate = False if args.no_calibration else (args.calibrate or True)
         data = avaframe_scene(args.avaframe, release=args.release, reference=args.reference,
-                              members=args.members or 200, calibrate=not args.no_calibration)
+                              members=args.members or 200, calibrate=calibrate, target_angle_deg=args.target_angle)
         scene = validate(data, source=f"avaframe:{args.avaframe}", base_dir=Path(args.avaframe))
     else:
-        if args.release is not None or args.reference is not None:
-            raise InputError("--release and --reference choose files of an AvaFrame directory: use them with "
-                             "--avaframe DIR")
+        if args.release is not None or args.reference is not None or args.calibrate or args.target_angle:
+            raise InputError("--release, --reference, --calibrate and --target-angle build the scene of an "
+                             "AvaFrame directory: use them with --avaframe DIR (or edit the scene's [calibration])")
         scene = load_scene(args.scene, default=DEFAULT_SCENE)
     if scene.model != "hazard":
         raise InputError(f"{scene.source}: key 'model': {scene.model!r}: 'runout hazard' runs hazard scenes "
@@ -71,10 +84,75 @@ def load(args):
     return scene
 
 
+def _target_text(src: dict) -> str:
+    kind = src.get("target")
+    if kind == "alphabeta":
+        ab = src["alphabeta"]
+        return (f"alpha-beta ({ab['parameter_set']}, {ab['point']} = {ab['alpha_deg']:.2f} deg on profile "
+                f"{ab['profile']}): runout at s {ab['s_runout_m']:.1f} m of the thalweg")
+    if kind == "volume_class":
+        return f"release volume class {src['volume_class']} ({src['release_volume_m3']:.0f} m3), no fit"
+    if kind == "reference":
+        return f"the reference's own runout angle ({src.get('reference')})"
+    return "the given runout angle"
+
+
+def run_validate(args) -> int:
+    """``runout hazard validate CASE_DIR[=REFERENCE]...``: the leave-one-out table (CSV and Markdown)."""
+    import datetime
+    import os
+    import time
+
+    from runout.errors import InputError
+    from runout.hazard.validate import (
+        MODELS,
+        cross_validate,
+        load_case,
+        markdown_table,
+        write_tables,
+    )
+
+    if not args.cases:
+        raise InputError("runout hazard validate: give AvaFrame case directories (CASE_DIR[=REFERENCE] ...)")
+    from runout.scene.overrides import parse_overrides
+
+    names = tuple(m.strip() for m in args.models.split(",")) if args.models else MODELS
+    overrides = parse_overrides(args.set) if args.set else None
+    members = args.members or 100
+    cases = []
+    t = time.perf_counter()
+    for item in args.cases:
+        directory, _, ref = item.partition("=")
+        case = load_case(directory, ref or None, members, overrides)
+        if isinstance(case, str):
+            print(case)
+            continue
+        if case.warning:
+            print(case.warning)
+        cases.append(case)
+    if not cases:
+        raise InputError("runout hazard validate: no case with a usable reference")
+    print(f"validating {', '.join(c.name for c in cases)}: models {', '.join(names)}, {members} members")
+    rows = cross_validate(cases, names, members)
+    csv, md = write_tables(rows, args.out or "runout-hazard-validate")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(markdown_table(rows))
+    print(f"measured {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC, "
+          f"{time.perf_counter() - t:.0f} s, load {load:.1f}; tables: {csv}, {md}")
+    return 0
+
+
 def run(args) -> int:
     from runout.io.atomic import write_text
     from runout.run import run_scene
 
+    if args.scene == "validate":
+        return run_validate(args)
+    if args.cases:
+        from runout.errors import InputError
+
+        raise InputError(f"runout hazard: unexpected arguments {' '.join(args.cases)} (one scene; "
+                         "'validate' takes several case directories)")
     scene = load(args)
     if args.write_scene:
         write_text(args.write_scene, scene.to_toml())
@@ -82,14 +160,21 @@ def run(args) -> int:
         return 0
     summary, out_dir = run_scene(scene, out_dir=args.out, progress=False)
     comp = summary["comparison"]
+    for note in comp.get("notes", []):
+        print(note)
     lines = [("members", summary["members"]), ("footprint width (m)", f"{summary['footprint_width_m']:.1f}")]
     cal = comp.get("calibration")
     if cal:
+        src = cal.get("source", {})
+        lines.append(("mu from", _target_text(src)))
         for key, value in cal["values"].items():
             lines.append((f"calibrated {key.rsplit('.', 1)[-1]}", f"{value:.6g}"))
-        lines.append(("main-path runout angle", f"{cal['runout_angle_deg']:.3f} deg (target "
-                                                f"{cal['target_runout_angle_deg']:.3f}, residual "
-                                                f"{cal['residual_deg']:+.3f})"))
+        if src.get("target") == "volume_class":
+            lines.append(("main-path runout angle", f"{cal['runout_angle_deg']:.3f} deg"))
+        else:
+            lines.append(("main-path runout angle", f"{cal['runout_angle_deg']:.3f} deg (target "
+                                                    f"{cal['target_runout_angle_deg']:.3f}, residual "
+                                                    f"{cal['residual_deg']:+.3f})"))
     if comp.get("ours"):
         lines.append(("runout angle (" + comp["compared_field"].replace("max_pressure_", "") + ")",
                       f"{comp['ours']['runout_angle_deg']:.3f} deg, s_runout {comp['ours']['s_runout_m']:.1f} m"))
