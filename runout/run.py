@@ -16,13 +16,13 @@ from pathlib import Path
 
 import numpy as np
 
-from runout import __version__
 from runout.errors import InputError
 from runout.io.atomic import write_text
 from runout.io.outdir import check_writable, claim_output_dir
-from runout.resources import check_scene
 from runout.models import RunOptions, model_output_dir
+from runout.resources import check_scene
 from runout.scene.load import Scene
+from runout.version import __version__
 
 
 def _jsonable(value):

@@ -68,7 +68,7 @@ def test_every_embedded_scene_is_plausible_and_fits():
 
 def test_the_estimates_are_within_a_factor_two_of_what_is_built():
     """The node and particle counts behind the estimates against the grids and particles really built."""
-    from mps.scene import build_simulation
+    from runout.adapters.mps.build import build_simulation
     from runout.scene.load import load_scene
     from runout.scene.terrain import build_terrain
 

@@ -19,6 +19,7 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.errors import InputError
     from runout.io.outdir import check_writable
     from runout.models import model_output_dir
