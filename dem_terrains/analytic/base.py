@@ -15,12 +15,16 @@ from __future__ import annotations
 
 import math
 
+from typing import TYPE_CHECKING
+
 import numba
 import numpy as np
-from landlab import RasterModelGrid
 
 from dem_terrains._validate import as_finite, as_positive, whole_cells
 from dem_terrains.surface import SurfaceEvaluator
+
+if TYPE_CHECKING:  # pragma: no cover
+    from landlab import RasterModelGrid
 
 #: Index of the first formula parameter in ``fparams``.
 P0 = 5
@@ -162,6 +166,10 @@ class AnalyticSurface(SurfaceEvaluator):
         nrows, ncols = self.grid_shape(spacing_m)
         dx = self._spacing_m if spacing_m is None else float(spacing_m)
         xmin, xmax, ymin, ymax = self._bounds
+        # landlab is imported here, not at the top: it takes 2-8 s, and validating a scene (which reads
+        # the analytic surfaces' parameters) must not wait for it (issue 14: errors before heavy imports)
+        from landlab import RasterModelGrid
+
         grid = RasterModelGrid((nrows, ncols), xy_spacing=dx, xy_of_lower_left=(xmin, ymin))
         x = np.minimum(grid.x_of_node, xmax)
         y = np.minimum(grid.y_of_node, ymax)

@@ -35,3 +35,19 @@ def test_status_lines_only_on_a_terminal():
     status("compiling kernels (first run only)", stream=term)
     status("compiling kernels (first run only)", stream=pipe)
     assert term.getvalue() == "compiling kernels (first run only)\n" and pipe.getvalue() == ""
+
+
+def test_a_scene_error_comes_before_the_heavy_imports():
+    """Validating a point-mass scene (and refusing a bad value) must not import landlab, which took 2-8 s
+    of the 12-20 s a user waited for a one-line scene error."""
+    import subprocess
+    import sys
+
+    code = ("import sys\n"
+            "from runout.cli.main import main\n"
+            "assert main(['simulate', 'valley', '--set', 'terrain.slope_deg=99']) == 2\n"
+            "print(sorted(m for m in ('landlab', 'matplotlib', 'rasterio', 'pyvista') if m in sys.modules))\n")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert "'terrain.slope_deg'" in result.stderr
+    assert result.stdout.strip() == "[]"
