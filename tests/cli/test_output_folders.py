@@ -119,3 +119,15 @@ def test_resume_reads_the_folders_scene_and_skips_a_damaged_checkpoint(cli, tmp_
     summary = json.loads((out / "summary.json").read_text())
     assert summary["resumed_from_step"] == 25
     assert np.isfinite(summary["wall_time_s"])
+
+
+def test_every_command_that_runs_a_scene_offers_overwrite():
+    """The refusal names --overwrite: simulate, hazard and compare all accept it."""
+    import argparse
+
+    from runout.cli.commands import compare, hazard, simulate
+
+    for module in (simulate, hazard, compare):
+        parser = argparse.ArgumentParser()
+        module.configure(parser)
+        assert parser.parse_args(["--overwrite"] if module is not hazard else ["x.toml", "--overwrite"]).overwrite

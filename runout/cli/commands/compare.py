@@ -18,6 +18,8 @@ def configure(parser) -> None:
     parser.add_argument("scene", nargs="?", default=None,
                         help=f"compare scene file or embedded scene (default: {DEFAULT_SCENE})")
     parser.add_argument("--out", default=None, help="output directory (default: the scene's output.directory)")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="clear an output folder that holds another scene's run (default: refuse)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a scene value, e.g. --set mps.numerics.l0_m=0.5 (TOML value)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -36,7 +38,7 @@ def run(args) -> int:
                          "(model = \"compare\"); use 'runout simulate' for the others")
     if args.set:
         scene = scene.with_values(parse_overrides(args.set))
-    summary, out_dir = run_scene(scene, out_dir=args.out, progress=not args.no_progress)
+    summary, out_dir = run_scene(scene, out_dir=args.out, progress=not args.no_progress, overwrite=args.overwrite)
     pm, mps, diff = summary["pointmass"], summary["mps"], summary["differences"]
     lines = [
         ("point mass", f"runout {pm['runout_length_m']:.2f} m, max speed {pm['max_speed_mps']:.2f} m/s, "

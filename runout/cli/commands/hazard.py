@@ -41,6 +41,8 @@ def configure(parser) -> None:
     parser.add_argument("--write-scene", default=None, metavar="FILE",
                         help="write the (built) scene as TOML to FILE and stop")
     parser.add_argument("--out", default=None, help="output directory (default: the scene's output.directory)")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="clear an output folder that holds another scene's run (default: refuse)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a scene value, e.g. --set effects.friction.mu=0.3 (TOML value)")
 
@@ -158,7 +160,7 @@ def run(args) -> int:
         write_text(args.write_scene, scene.to_toml())
         print(f"scene written to {args.write_scene}")
         return 0
-    summary, out_dir = run_scene(scene, out_dir=args.out, progress=False)
+    summary, out_dir = run_scene(scene, out_dir=args.out, progress=False, overwrite=args.overwrite)
     comp = summary["comparison"]
     for note in comp.get("notes", []):
         print(note)
