@@ -241,7 +241,7 @@ def _distance_to_line(xy, x: float, y: float) -> float:
 
 
 def run_calibration(setup, section, reference=None) -> Calibration:
-    """Calibrate as ``[calibration]`` says (:func:`runout.hazard.scene.calibration_target`).
+    """Calibrate as ``[calibration]`` says (:func:`runout.hazard.tables.calibration_target`).
 
     ``runout_angle``: the given angle; ``alphabeta``: the α–β runout point's angle (:func:`ab_target`);
     ``volume_class``: no search, mu of the release volume class; ``reference``: the reference's own
@@ -249,7 +249,7 @@ def run_calibration(setup, section, reference=None) -> Calibration:
     """
     from runout.errors import InputError
     from runout.hazard.friction_sets import class_mu, volume_class
-    from runout.hazard.scene import calibration_target
+    from runout.hazard.tables import calibration_target
 
     kind = calibration_target(section)
     history: list = []

@@ -347,7 +347,7 @@ def merge_regions(raw, regions: int):
 
 def pointmass_base(scene):
     """The point-mass scene of a hazard scene: its own tables without the hazard ones."""
-    from runout.hazard.scene import HAZARD_TABLES
+    from runout.hazard.tables import HAZARD_TABLES
     from runout.scene.load import validate
 
     raw = {k: v for k, v in scene.raw.items() if k not in HAZARD_TABLES and k not in ("model", "output")}

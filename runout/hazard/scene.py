@@ -22,6 +22,7 @@ from __future__ import annotations
 from runout.analysis.alphabeta import PARAMETER_SETS
 from runout.hazard.distributions import VarySpec
 from runout.hazard.friction_sets import DEFAULT_CLASS_MU
+from runout.hazard.tables import AB_POINTS, HAZARD_TABLES, TARGETS, calibration_target  # noqa: F401
 from runout.models import ModelSpec, RunOptions, register_model
 from runout.pointmass.effects import EFFECTS
 from runout.pointmass.scene import NUMERICS, OUTPUT_PM, START, _start_or_release
@@ -29,8 +30,6 @@ from runout.scene.common import scene_schema
 from runout.scene.schema import Array, Boolean, FilePath, Integer, Number, String, Table
 from runout.scene.terrain import release_spec, terrain_spec
 
-#: tables of a hazard scene that are not part of its point-mass base
-HAZARD_TABLES = ("hazard", "ensemble", "reference", "calibration")
 
 
 def _one_thalweg(section, path, ctx) -> None:
@@ -85,11 +84,6 @@ def _calibration_checks(section, path, ctx) -> None:
         raise ctx.error(f"{path}.parameters", f"{list(section.parameters)!r}: allowed: ['mu'] or ['mu', 'drag']")
 
 
-#: calibration targets
-TARGETS = ("runout_angle", "alphabeta", "volume_class", "reference")
-#: alpha-beta runout points
-AB_POINTS = ("alpha", "alpha-1sd", "alpha-2sd", "alpha+1sd")
-
 CALIBRATION = Table({
     "target": String("what mu is chosen to match: runout_angle (target_runout_angle_deg), alphabeta (the "
                      "alpha-beta runout point of ab_path, as AvaFrame's com3Hybrid), volume_class (no fit: mu "
@@ -126,13 +120,6 @@ CALIBRATION = Table({
                             default=0.01),
 }, "calibration of mu (and the drag) to a runout angle (and max speed)", optional=True,
     checks=(_calibration_checks,))
-
-
-def calibration_target(cal) -> str | None:
-    """The calibration target of a validated ``[calibration]`` (``target`` or what its keys imply)."""
-    if cal.target is not None:
-        return cal.target
-    return "runout_angle" if cal.target_runout_angle_deg is not None else None
 
 
 def _hazard_checks(section, path, ctx) -> None:
