@@ -54,7 +54,6 @@ class HazardSetup:
     def __init__(self, scene):
         from runout.analysis.frame import ThalwegFrame
         from runout.analysis.thalweg import Thalweg
-        from runout.hazard.footprint import release_width_m
         from runout.pointmass.inputs import build_start
         from runout.pointmass.simulation import model_from_scene
 
@@ -83,7 +82,7 @@ class HazardSetup:
         if hz.footprint_width_m is not None:
             self.width_m = float(hz.footprint_width_m)
         else:
-            self.width_m = release_width_m(self.terrain) if self.release_nodes.size else 0.0
+            self.width_m = self._release_width()
         self.thalweg = None
         if hz.thalweg is not None:
             self.thalweg = Thalweg.from_file(hz.thalweg)
@@ -112,6 +111,23 @@ class HazardSetup:
         x, y, _, _, frac = self.region_starts[0]
         return self.pm.with_values({"start.x_m": float(x), "start.y_m": float(y),
                                     "start.mass_kg": float(self.start.mass_kg * frac)})
+
+    def _release_width(self) -> float:
+        """Default band width: the release width across the fall line (:func:`release_width_m`); with
+        several regions the volume-weighted mean of their own widths (each point runs from one region)."""
+        from runout.hazard.footprint import release_width_m
+
+        if not self.release_nodes.size:
+            return 0.0
+        if self.region_starts is None:
+            return release_width_m(self.terrain)
+        depth = np.nan_to_num(np.asarray(self.terrain.grid.at_node["snow__release_depth"], dtype=float))
+        width = 0.0
+        for reg in self.regions:
+            own = np.zeros_like(depth)
+            own[reg.nodes] = depth[reg.nodes]
+            width += reg.mass_fraction * release_width_m(self.terrain, own)
+        return float(width)
 
     @property
     def points_per_member(self) -> int:
