@@ -43,3 +43,14 @@ def test_glide_runs_the_papers_six_runs_by_default_and_the_variants_on_request()
     default = glide._options(parser.parse_args([]))
     assert default.sensitivity is False and default.mu_values == (250.0, 500.0, 750.0, 1000.0, 1250.0, 1500.0)
     assert glide._options(parser.parse_args(["--sensitivity"])).sensitivity is True
+
+
+def test_hazard_says_how_many_members_left_the_grid(cli, tmp_path):
+    from runout.cli.commands.hazard import left_grid_line
+
+    assert left_grid_line({"members": 5, "member_end_reasons": {"left_grid": 2, "stopped": 3}}) == (
+        "members that left the grid", "2 of 5 (their runout is cut at the grid edge: extend the DEM)")
+    assert left_grid_line({"members": 3, "member_end_reasons": {"stopped": 3}})[1] == "0 of 3"
+    code, out, err = cli("hazard", "hazard_parabola", "--members", "2", "--no-calibration", "--out", tmp_path / "hz")
+    assert code == 0, err
+    assert "members that left the grid: 0 of 2" in out

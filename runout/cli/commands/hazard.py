@@ -164,7 +164,8 @@ def run(args) -> int:
     comp = summary["comparison"]
     for note in comp.get("notes", []):
         print(note)
-    lines = [("members", summary["members"]), ("footprint width (m)", f"{summary['footprint_width_m']:.1f}")]
+    lines = [("members", summary["members"]), left_grid_line(summary),
+             ("footprint width (m)", f"{summary['footprint_width_m']:.1f}")]
     cal = comp.get("calibration")
     if cal:
         src = cal.get("source", {})
@@ -195,3 +196,11 @@ def run(args) -> int:
     for key, value in lines:
         print(f"{key:>30}: {value}")
     return 0
+
+
+def left_grid_line(summary: dict) -> tuple[str, str]:
+    """How many members ended at the grid edge (their runout is cut by the DEM, not found)."""
+    reasons = summary.get("member_end_reasons", {})
+    left = int(reasons.get("left_grid", 0))
+    note = " (their runout is cut at the grid edge: extend the DEM)" if left else ""
+    return "members that left the grid", f"{left} of {summary['members']}{note}"
