@@ -53,6 +53,14 @@ def member_rows(ensemble) -> tuple[list[str], list[list]]:
     return header, rows
 
 
+def field_units(key: str) -> str | None:
+    """Units of a hazard raster named ``key`` (max_pressure*: kPa, max_speed*: m/s, probabilities: 1)."""
+    for prefix, units in (("max_pressure", "kPa"), ("max_speed", "m/s"), ("reach_probability", "1")):
+        if key.startswith(prefix):
+            return units
+    return None
+
+
 def write_products(setup, out_dir: Path, *, fields: dict, theirs, comparison: dict, ensemble, calibration,
                    nominal_run, figures: bool = True, paths: bool = True) -> dict:
     """Write every product; return their file names by kind."""
@@ -61,12 +69,15 @@ def write_products(setup, out_dir: Path, *, fields: dict, theirs, comparison: di
     for key, field in fields.items():
         if key == "comparison_key":
             continue
-        names[key] = terrain.write_geotiff(field, out_dir / f"{key}.tif").name
+        names[key] = terrain.write_geotiff(field, out_dir / f"{key}.tif", units=field_units(key)).name
     if theirs is not None:
-        names["reference_ppr"] = terrain.write_geotiff(theirs, out_dir / "reference_ppr.tif").name
+        names["reference_ppr"] = terrain.write_geotiff(theirs, out_dir / "reference_ppr.tif",
+                                                       description="reference peak pressure", units="kPa").name
         codes = comparison_codes(fields[fields["comparison_key"]], theirs, setup.threshold_kpa)
         names["comparison"] = terrain.write_geotiff(codes.astype(float), out_dir / "comparison.tif", nodata=255,
-                                                    dtype="uint8").name
+                                                    dtype="uint8", units="1",
+                                                    description="comparison code (ours/reference above the "
+                                                                "threshold)").name
     header, rows = member_rows(ensemble)
     names["members"] = write_csv(out_dir / "members.csv", header, rows).name
     if calibration is not None:

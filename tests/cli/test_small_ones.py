@@ -54,3 +54,8 @@ def test_hazard_says_how_many_members_left_the_grid(cli, tmp_path):
     code, out, err = cli("hazard", "hazard_parabola", "--members", "2", "--no-calibration", "--out", tmp_path / "hz")
     assert code == 0, err
     assert "members that left the grid: 0 of 2" in out
+    import rasterio
+
+    for name, units in (("max_pressure_p50", "kPa"), ("max_speed_p90", "m/s"), ("reach_probability", "1")):
+        with rasterio.open(tmp_path / "hz" / f"{name}.tif") as src:
+            assert src.units == (units,) and src.descriptions == (name,)
