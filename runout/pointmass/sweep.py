@@ -249,10 +249,10 @@ def run_sweep(plan: SweepPlan, out_dir: Path | None = None, *, client=None, prog
     maps = hazard_maps(results, plan.values.percentiles)
     terrain = members.terrain
     rasters = {"reach_probability": terrain.write_geotiff(maps["reach_probability"],
-                                                          out_dir / "reach_probability.tif")}
+                                                          out_dir / "reach_probability.tif", units="1")}
     for key, field in maps.items():
         if key.startswith("max_speed_p"):
-            rasters[key] = terrain.write_geotiff(field, out_dir / f"{key}.tif")
+            rasters[key] = terrain.write_geotiff(field, out_dir / f"{key}.tif", units="m/s")
     if plan.values.output.figures:
         from runout.pointmass.sweep_figure import plot_sweep
 
