@@ -317,16 +317,19 @@ def grid_case(dim: int, l0: float, re_max: float, *, terrain, xmin_m: float, xma
     depth = np.asarray(grid.at_node["snow__release_depth"], dtype=float)
     frame = TerrainFrame(terrain.surface, dim, l0, (profile_start_m, profile_end_m) if dim == 2 else None)
     window = (xmin_m, xmax_m, ymin_m, ymax_m)
-    # sample the release where it may lie, on the window, at spacing l0
+    # sample the release where it may lie, on the window, at half the spacing l0: the fluid lattice runs
+    # along the (inclined) release plane, where map steps of l0 are 1/cos(slope) lattice steps and skipped
+    # every few columns (13 % of the columns at 30 degrees)
+    step = 0.5 * l0
     if dim == 2:
-        s = np.arange(0.5 * l0, frame.length, l0)
+        s = np.arange(0.5 * step, frame.length, step)
         x, y = frame.map_xy(s)
         h = _bilinear(grid, depth, x, y)
         inside = (x >= xmin_m) & (x <= xmax_m) & (y >= ymin_m) & (y <= ymax_m)
         released = s[inside & (np.nan_to_num(h) > 0)][:, None]
     else:
-        xs = np.arange(xmin_m + 0.5 * l0, xmax_m, l0)
-        ys = np.arange(ymin_m + 0.5 * l0, ymax_m, l0)
+        xs = np.arange(xmin_m + 0.5 * step, xmax_m, step)
+        ys = np.arange(ymin_m + 0.5 * step, ymax_m, step)
         gx, gy = np.meshgrid(xs, ys, indexing="ij")
         h = _bilinear(grid, depth, gx.ravel(), gy.ravel())
         released = np.column_stack([gx.ravel(), gy.ravel()])[np.nan_to_num(h) > 0]
