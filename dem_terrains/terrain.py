@@ -1,8 +1,8 @@
 """The :class:`Terrain`: a Landlab grid, its surface evaluator and its georeferencing.
 
 See ``docs/CONTRACTS.md`` ("dem_terrains.Terrain"). A terrain is built from an analytic surface
-(:meth:`Terrain.from_analytic`) or read from a DEM file (:func:`dem_terrains.dem.read_dem`,
-:meth:`Terrain.from_dem`). Its ``transform`` describes the *node raster*: pixel centres are the grid
+(:meth:`Terrain.from_analytic`) or read from a DEM file (:func:`dem_terrains.dem.read_dem`, which imports this module, not the other way
+round). Its ``transform`` describes the *node raster*: pixel centres are the grid
 nodes, north-up, so anything computed at nodes can be written back as a GeoTIFF that overlays the input
 DEM exactly (:meth:`Terrain.write_geotiff`).
 """
@@ -17,9 +17,9 @@ import rasterio
 from affine import Affine
 from landlab import RasterModelGrid
 
+from dem_terrains.atomic import atomic_path
+from dem_terrains.errors import InputError
 from dem_terrains.raster import grid_transform, nodes_to_raster
-from runout.errors import InputError
-from runout.io.atomic import atomic_path
 
 ELEVATION = "topographic__elevation"
 
@@ -84,13 +84,6 @@ class Terrain:
                    nodata_mask=np.zeros(grid.number_of_nodes, dtype=bool), name=surface.name,
                    source=f"analytic:{surface!r}")
 
-    @classmethod
-    def from_dem(cls, path: str | os.PathLike, *, resample_to_m: float | None = None) -> "Terrain":
-        """Read a DEM file; see :func:`dem_terrains.dem.read_dem`."""
-        from dem_terrains.dem import read_dem
-
-        return read_dem(path, resample_to_m=resample_to_m)
-
     # -- attributes -------------------------------------------------------------------------------
     @property
     def grid(self) -> RasterModelGrid:
@@ -111,6 +104,18 @@ class Terrain:
     def crs(self):
         """rasterio CRS, or None."""
         return self._crs
+
+    def assign_crs(self, crs) -> None:
+        """Give a terrain without a CRS the CRS ``crs`` (e.g. of a ``.prj`` beside its inputs).
+
+        Raises
+        ------
+        ValueError
+            If the terrain already has a CRS (a CRS is never replaced silently).
+        """
+        if self._crs is not None:
+            raise ValueError(f"terrain {self._name!r} already has the CRS {self._crs.to_string()!r}")
+        self._crs = crs
 
     @property
     def nodata_mask(self) -> np.ndarray:
@@ -171,11 +176,14 @@ class Terrain:
         return nodes_to_raster(arr, self.shape)
 
     def write_geotiff(self, values, path: str | os.PathLike, *, nodata: float = -9999.0,
-                      dtype: str = "float32") -> Path:
+                      dtype: str = "float32", description: str | None = None,
+                      units: str | None = None) -> Path:
         """Write node values as a single-band GeoTIFF that overlays the terrain's DEM exactly.
 
         Rows are flipped back to north-up; the file has the terrain's transform and CRS. Cells that are
-        nodata in the terrain or NaN in ``values`` get ``nodata``. The file is written atomically.
+        nodata in the terrain or NaN in ``values`` get ``nodata``. The band carries a description (what
+        it holds) and its units (GDAL band unit type, shown by ``gdalinfo`` and GIS programs). The file
+        is written atomically.
 
         Parameters
         ----------
@@ -187,6 +195,11 @@ class Terrain:
             Nodata value, representable in ``dtype``.
         dtype : str
             Output data type (``"float32"``, ``"float64"``, ``"int16"``, ``"uint8"``, ...).
+        description : str, optional
+            Band description; default the field name when ``values`` names a field, else the file stem.
+        units : str, optional
+            Band units (e.g. ``"m"``, ``"m/s"``, ``"kPa"``, ``"1"``); default the field's units when
+            ``values`` names a field with units.
 
         Returns
         -------
@@ -194,6 +207,10 @@ class Terrain:
             ``path``.
         """
         raster = self.to_raster(values)
+        if isinstance(values, str):  # a field name (checked by to_raster)
+            description = values if description is None else description
+            if units is None:
+                units = self._grid.field_units(values, at="node") or None
         out_dtype = _raster_dtype(dtype)
         nodata_value = _check_nodata(nodata, out_dtype)
         missing = np.isnan(raster)
@@ -206,6 +223,9 @@ class Terrain:
                                dtype=out_dtype.name, crs=self._crs, transform=self._transform,
                                nodata=nodata_value) as dst:
                 dst.write(data, 1)
+                dst.set_band_description(1, description if description is not None else path.stem)
+                if units:
+                    dst.set_band_unit(1, units)
         return path
 
 

@@ -102,8 +102,8 @@ def run_benchmark(args) -> dict:
 
     from runout.flow.products import runout_summary
     from runout.flow.scene import build
-    from runout.hazard.aimec import footprint_overlap
-    from runout.hazard.reference import resample_to_terrain
+    from runout.analysis.aimec import footprint_overlap
+    from runout.analysis.reference import resample_to_terrain
     from runout.scene.load import load_scene
 
     scene = load_scene("flow_avakot")

@@ -1,8 +1,10 @@
 """The paper's snow-glide study (§5): glide-box runs for a list of plastic viscosities, the glide and
 creep factors N and K from the sawdust column, the regression mu_p = c1 N + c2 K + c0 with its
-statistics, the sensitivity to basal slip and resolution, and the inverse (mu_p from measured N, K).
+statistics, the inverse (mu_p from measured N, K) and, with --sensitivity, the sensitivity to basal slip
+and resolution.
 
   runout glide                                   # the paper's six runs, report in runout-output/glide/
+  runout glide --sensitivity                     # also the beta_s and resolution variants (slow)
   runout glide --mu-p 250,500,1000,2000 --snow-type granular --beta 5e6
   runout glide --snow-table my_snow.csv --snow-type layer3
   runout glide --calibrate beta+density          # fit beta_s (and density) to the paper's mu_p = 250 row
@@ -20,6 +22,7 @@ ORDER = 30
 
 
 def configure(parser) -> None:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     import argparse
 
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
@@ -39,7 +42,9 @@ def configure(parser) -> None:
                              "or at its outermost particles")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a scene value, e.g. --set numerics.l0_m=0.0005")
-    parser.add_argument("--no-sensitivity", action="store_true", help="skip the beta_s and resolution variants")
+    parser.add_argument("--sensitivity", action="store_true",
+                        help="also run the beta_s and resolution variants (about 25x the time of the six runs)")
+    parser.add_argument("--no-sensitivity", action="store_true", help=argparse.SUPPRESS)  # the default now
     parser.add_argument("--beta-factors", default="0.5,2", metavar="LIST",
                         help="sensitivity: beta_s times each factor (default: 0.5,2)")
     parser.add_argument("--spacings-mm", default="2,0.5", metavar="LIST",
@@ -62,6 +67,7 @@ def configure(parser) -> None:
 
 def parse_list(text: str, option: str, *, minimum_count: int = 0) -> tuple:
     """``"250,500"`` -> ``(250.0, 500.0)``; one-line errors naming the option."""
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.errors import InputError
 
     items = [t.strip() for t in str(text).split(",") if t.strip()]
@@ -80,12 +86,13 @@ def parse_list(text: str, option: str, *, minimum_count: int = 0) -> tuple:
 
 
 def _options(args):
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from pathlib import Path
 
-    from mps.glide.snow import DEFAULT_SNOW_TYPE
-    from mps.glide.study import PAPER_MU_P, PAPER_ROW, GlideSetup
-    from mps.glide.workflow import WorkflowOptions
     from runout.errors import InputError
+    from runout.glide.snow import DEFAULT_SNOW_TYPE
+    from runout.glide.study import PAPER_MU_P, PAPER_ROW, GlideSetup
+    from runout.glide.workflow import WorkflowOptions
     from runout.scene.overrides import parse_overrides
 
     for name, value in (("--density", args.density), ("--beta", args.beta)):
@@ -103,7 +110,7 @@ def _options(args):
         mu_values=parse_list(args.mu_p, "--mu-p") if args.mu_p is not None else PAPER_MU_P,
         beta_factors=parse_list(args.beta_factors, "--beta-factors"),
         spacings_m=tuple(1e-3 * v for v in parse_list(args.spacings_mm, "--spacings-mm")),
-        sensitivity=not args.no_sensitivity, calibrate=args.calibrate, calibrate_target=target,
+        sensitivity=args.sensitivity and not args.no_sensitivity, calibrate=args.calibrate, calibrate_target=target,
         inverse=tuple(args.inverse) if args.inverse is not None else None, figures=not args.no_figures,
         out_dir=Path(args.out) if args.out else Path("runout-output") / "glide", progress=not args.no_progress,
         resume=args.resume)
@@ -119,23 +126,27 @@ def _print_inverse(inv: dict) -> None:
 
 
 def run(args) -> int:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.errors import InputError
 
     if args.from_dir is not None and args.inverse is None:
         raise InputError("--from DIR is only used with --inverse N K")
     if args.inverse is not None and args.from_dir is not None:
+        # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
         from pathlib import Path
 
-        from mps.glide.workflow import inverse_from_directory
+        from runout.glide.workflow import inverse_from_directory
 
         _print_inverse(inverse_from_directory(args.inverse[0], args.inverse[1], Path(args.from_dir)))
         return 0
     opts = _options(args)
     if args.inverse is not None:  # validate before the runs, not after them
-        from mps.glide.regression import PAPER_FORMULA, viscosity_from_factors
+        # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
+        from runout.glide.regression import PAPER_FORMULA, viscosity_from_factors
 
         viscosity_from_factors(args.inverse[0], args.inverse[1], PAPER_FORMULA)
-    from mps.glide.workflow import run_workflow
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
+    from runout.glide.workflow import run_workflow
 
     summary = run_workflow(opts)
     print("Table 2")
