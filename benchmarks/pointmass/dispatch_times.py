@@ -33,7 +33,6 @@ def _child(combo: str) -> dict:
     t_imp = time.perf_counter()
     from runout.accuracy import effect_probes as P
     from runout.pointmass.simulation import run_path
-    from runout.scene.load import validate
 
     if combo == "dem":
         from runout.pointmass.bench import _dem_scene
@@ -42,13 +41,14 @@ def _child(combo: str) -> dict:
     else:
         scene = P.pointmass_scene(COMBOS[combo], t_max_s=2.0)
     imports = time.perf_counter() - t_imp
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     run_path(scene)
-    first = time.perf_counter() - t0
+    first, first_cpu = time.perf_counter() - t0, time.process_time() - c0
     t0 = time.perf_counter()
     run_path(scene)
     second = time.perf_counter() - t0
-    return {"combo": combo, "imports_s": imports, "first_call_s": first, "second_call_s": second}
+    return {"combo": combo, "imports_s": imports, "first_call_s": first, "first_call_cpu_s": first_cpu,
+            "second_call_s": second}
 
 
 def main(argv: list[str]) -> int:
@@ -66,7 +66,8 @@ def main(argv: list[str]) -> int:
                              env=env, check=True)
         row = json.loads(res.stdout.strip().splitlines()[-1])
         load = os.getloadavg()[0]
-        print(f"{combo:5s} {'cold' if cold else 'warm'}: first call {row['first_call_s']:6.2f} s, "
+        print(f"{combo:5s} {'cold' if cold else 'warm'}: first call {row['first_call_s']:6.2f} s "
+              f"(cpu {row['first_call_cpu_s']:.2f} s), "
               f"second {row['second_call_s']:.3f} s (imports {row['imports_s']:.1f} s; load {load:.2f})",
               flush=True)
     return 0

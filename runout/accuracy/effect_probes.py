@@ -6,9 +6,12 @@ Used by ``tests/effects`` (an absent effect's counter is 0, every present one's 
 
 Counters, per model:
 
-* **pointmass**: the counting build of the kernel (:mod:`runout.pointmass.counting`): every effect
-  function compiled into the step increments its counter; an absent effect's function is not in the
-  kernel at all (its slot holds the no-op).
+* **pointmass**: one compiled kernel serves every effect set; each slot calls its effect's law when the
+  member's switch is on and the no-op otherwise (:mod:`runout.pointmass.protocol`).
+  :func:`pointmass_counts` runs the kernel's own Python source (numba's ``NUMBA_DISABLE_JIT``, in a
+  subprocess) under a profile hook that counts every call of every effect's laws: the same code and
+  the same branches on the switches as the compiled kernel, so an absent effect's count is 0 only if
+  its law is never called.
 * **mps**: the numba kernels each effect's stages call (pressure: number density, free surface, PPE
   assembly and source, pressure gradient; viscosity: the explicit update or the implicit assembly;
   bingham: strain rate and viscosity field; collision: the collision kernel) are wrapped by counting
@@ -89,21 +92,73 @@ def pointmass_scene(effects: tuple[str, ...], *, t_max_s: float = 10.0, dt_s: fl
                      "numerics": {"t_max_s": t_max_s, "dt_s": dt_s}})
 
 
-#: counters of the point-mass counting build that belong to each effect
+#: the slots (law counters) that belong to each effect
 PM_COUNTERS = {"friction": ("friction", "static_hold"), "curvature": ("normal_force",),
                "viscous_drag": ("viscous_drag",), "turbulent_drag": ("turbulent_drag",),
-               "entrainment": ("entrainment",), "spreading": ("spreading",)}
+               "entrainment": ("entrainment",), "spreading": ("branch_due", "lateral_speed")}
+
+
+def pointmass_law_calls(scene_data: dict, source: str) -> dict:
+    """Calls of every effect law (by slot) in a run of the scene, with the kernel as plain Python.
+
+    Run in a process with ``NUMBA_DISABLE_JIT=1`` (:func:`pointmass_counts` starts it): the njit
+    functions are then the Python functions they compile, and ``sys.setprofile`` sees each call.
+    Returns ``{"counters": {slot: law calls}, "steps": accepted steps, "out": the result row}``.
+    """
+    import sys
+
+    from runout.pointmass import layout as L
+    from runout.pointmass.effects import EFFECTS
+    from runout.pointmass.simulation import run_path
+    from runout.scene.load import validate
+
+    scene = validate(scene_data, source=source)
+    laws = {}
+    for name in EFFECTS.names():
+        for slot, fn in EFFECTS.spec(name).factory.SLOTS.items():
+            laws[getattr(fn, "__code__", None)] = slot
+    counts = {slot: 0 for slot in laws.values()}
+
+    def hook(frame, event, arg):
+        if event == "call":
+            slot = laws.get(frame.f_code)
+            if slot is not None:
+                counts[slot] += 1
+
+    sys.setprofile(hook)
+    try:
+        run = run_path(scene)
+    finally:
+        sys.setprofile(None)
+    return {"counters": counts, "steps": int(run.out[L.O_STEPS]), "out": [float(v) for v in run.out]}
 
 
 def pointmass_counts(scene) -> dict:
-    """Per-effect call counts of the counting build run of ``scene``, and its run."""
-    from runout.pointmass import layout as L
+    """Per-effect law calls of ``scene``'s run (kernel as plain Python, in a subprocess), and its compiled run.
+
+    ``"effects"``: calls of each effect's laws; ``"counters"``: calls per slot; ``"steps"``: accepted
+    steps; ``"run"``: the same scene run by the compiled kernel (whose result row must equal the
+    Python run's: the traced code is the code that runs).
+    """
+    import json
+    import os
+    import subprocess
+    import sys
+
     from runout.pointmass.simulation import run_path
 
-    run = run_path(scene, counting=True)
-    raw = dict(zip(L.COUNTER_NAMES, (int(c) for c in run.results.counters[0])))
+    code = ("import json, sys; from runout.accuracy.effect_probes import pointmass_law_calls as f; "
+            "a = json.load(sys.stdin); print(json.dumps(f(a['scene'], a['source'])))")
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    proc = subprocess.run([sys.executable, "-c", code], input=json.dumps({"scene": scene.to_dict(),
+                          "source": scene.source}), capture_output=True, text=True, env=env)
+    if proc.returncode != 0:
+        raise RuntimeError(f"the traced point-mass run failed: {proc.stderr.strip().splitlines()[-1:]}")
+    traced = json.loads(proc.stdout.strip().splitlines()[-1])
+    raw = traced["counters"]
+    run = run_path(scene)
     return {"effects": {e: sum(raw[c] for c in PM_COUNTERS[e]) for e in PM_COUNTERS},
-            "counters": raw, "steps": int(run.out[L.O_STEPS]), "run": run}
+            "counters": raw, "steps": traced["steps"], "traced_out": traced["out"], "run": run}
 
 
 # -- MPS -------------------------------------------------------------------------------------------

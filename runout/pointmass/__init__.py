@@ -2,13 +2,15 @@
 
 A mass point slides on the terrain z = f(x, y) with Coulomb friction, viscous and turbulent resistance,
 the centripetal term, changing mass and lateral spreading by branching sub-points; each is an effect of
-the scene and only the listed ones are compiled into the kernel. See docs/pointmass.md.
+the scene, and the kernel calls only the listed ones' laws (the others' slots hold no-ops). See
+docs/pointmass.md.
 
-Modules: :mod:`.layout` (array layouts), :mod:`.dynamics` (equations of motion), :mod:`.resistance`,
-:mod:`.entrainment`, :mod:`.spreading` (effect physics), :mod:`.slots`, :mod:`.dispatch`,
-:mod:`.counting` (kernel specialisation), :mod:`.steppers`, :mod:`.point`, :mod:`.kernel` (integration),
-:mod:`.rasterize` (hazard rasters), :mod:`.effects` (registry), :mod:`.model`, :mod:`.inputs`,
-:mod:`.simulation`, :mod:`.products`, :mod:`.figure`, :mod:`.scene` (the ``pointmass`` model),
-:mod:`.ensemble`, :mod:`.sweep`, :mod:`.sweep_figure` (ensembles and sweeps), :mod:`.component` (Landlab),
-:mod:`.api` (scripting), :mod:`.bench` (``runout bench pointmass``).
+Modules: :mod:`.layout` (array layouts and tuple names), :mod:`.protocol` (what an effect declares),
+:mod:`.resistance`, :mod:`.entrainment`, :mod:`.spreading` (effects: schema, packing, laws, slot
+dispatchers), :mod:`.effects` (registry), :mod:`.surfaces` (terrain codes), :mod:`.dynamics` (equations
+of motion), :mod:`.steppers`, :mod:`.events`, :mod:`.point`, :mod:`.kernel` (integration),
+:mod:`.rasterize` (hazard rasters), :mod:`.model`, :mod:`.inputs`, :mod:`.simulation`, :mod:`.products`,
+:mod:`.figure`, :mod:`.scene` (the ``pointmass`` model), :mod:`.ensemble`, :mod:`.sweep`,
+:mod:`.sweep_figure` (ensembles and sweeps), :mod:`.component` (Landlab), :mod:`.api` (scripting),
+:mod:`.bench` (``runout bench pointmass``).
 """

@@ -12,7 +12,7 @@ With ``p = f_x``, ``q = f_y``, ``W^2 = 1 + p^2 + q^2``, horizontal velocity ``(u
 where ``(g + Q)/W`` is the constraint (normal) force per unit mass that keeps the point on the surface.
 Any tangential force adds its horizontal components directly (derivation in docs/pointmass.md), so the
 resistance ``R v / V`` and the momentum term of entrained mass ``-v dM/dt`` enter as written. The
-Coulomb term uses the normal force of the ``curvature`` slot: ``(g + Q)/W`` with the centripetal term,
+Coulomb term uses the normal force of the ``normal_force`` slot (the ``curvature`` effect): ``(g + Q)/W`` with the centripetal term,
 ``g/W = g cos(theta)`` without it. The kinematic ``Q`` in the driving term is always kept: dropping it
 would break the conservation of ``V^2/2 + g z`` of frictionless motion.
 
@@ -29,15 +29,15 @@ import math
 
 from numba import njit
 
-from runout.pointmass.dispatch import (
-    slot_entrainment,
-    slot_friction,
-    slot_normal_force,
-    slot_turbulent_drag,
-    slot_viscous_drag,
-    terrain_inline,
+from runout.pointmass.entrainment import entrainment_slot
+from runout.pointmass.layout import GRAVITY, ST_M, ST_U, ST_W, ST_X, ST_Y
+from runout.pointmass.resistance import (
+    friction_slot,
+    normal_force_slot,
+    turbulent_drag_slot,
+    viscous_drag_slot,
 )
-from runout.pointmass.layout import GRAVITY
+from runout.pointmass.surfaces import surface_inline
 
 #: below this speed (m/s) the resistance direction is taken from the reference direction
 V_TINY = 1e-12
@@ -46,36 +46,37 @@ FRICTION_TURN_RATE_MAX = 1000.0
 
 
 @njit(cache=True, error_model="numpy")
-def rhs(x, y, u, w, mass, ru, rw, tcode, fp, tb, cnt, prm, ecode):
+def rhs(st, ref, ter, prm):
     """Time derivatives of the state of one point and the quantities the integrator checks.
 
     Parameters
     ----------
-    x, y, u, w, mass : float
-        Horizontal position (m), horizontal velocity (m/s) and mass (kg).
-    ru, rw : float
-        Reference direction of the step (horizontal, any length).
-    tcode, fp, tb
-        Terrain kernel code (:mod:`runout.pointmass.dispatch`) and its ``fparams`` and ``table``.
-    cnt, prm : ndarray
-        Counter row (counting build) and member parameter row.
-    ecode : literal int
-        Effect mask; the slots (friction, normal force, viscous, turbulent, entrainment) resolve to the
-        active effects' functions or to no-ops at compile time.
+    st : tuple
+        State ``(x, y, u, w, M, s, sh)`` (``layout.ST_*``): horizontal position (m), horizontal velocity
+        (m/s), mass (kg), slid and horizontal path lengths (m, not read here).
+    ref : tuple
+        Reference direction ``(ru, rw)`` of the step (horizontal, any length).
+    ter : tuple
+        Terrain ``(tcode, fp, tb)`` (:mod:`runout.pointmass.surfaces`).
+    prm : ndarray
+        Member parameter row (effect switches and parameters, :mod:`runout.pointmass.layout`); the slots
+        (friction, normal force, viscous, turbulent, entrainment) call the active effects' laws or no-ops.
 
     Returns
     -------
     tuple
-        ``(dx, dy, du, dw, dM, ds, dsh, z, speed, n_true, stiffness, status, friction, dV/dt, b', c)``:
-        derivatives of position,
-        velocity, mass, slid distance ``s`` and horizontal distance ``sh``; elevation; ``|v|``; the
-        constraint normal force per unit mass ``(g + Q)/W`` (negative: lift-off); a stiffness rate
-        ``b + 2 c V + |k_m| + mu N / (M V)`` (1/s) for the step-size guard (the last term is the rate at
-        which Coulomb friction turns the direction of a slow mass); terrain status (0 valid); the Coulomb
-        deceleration ``mu N / M``; the rate of change of the speed; the speed-proportional deceleration
-        coefficient ``b' = b + k_m`` (1/s) and ``c`` (1/m), for the final approach to a stop.
+        The derivative (``layout.D_*``): ``(dx, dy, du, dw, dM, ds, dsh, z, speed, n_true, stiffness,
+        status, friction, dV/dt, b', c)``: derivatives of position, velocity, mass, slid distance ``s``
+        and horizontal distance ``sh``; elevation; ``|v|``; the constraint normal force per unit mass
+        ``(g + Q)/W`` (negative: lift-off); a stiffness rate ``b + 2 c V + |k_m| + mu N / (M V)`` (1/s)
+        for the step-size guard (the last term is the rate at which Coulomb friction turns the
+        direction of a slow mass); terrain status (0 valid); the Coulomb deceleration ``mu N / M``; the
+        rate of change of the speed; the speed-proportional deceleration coefficient ``b' = b + k_m``
+        (1/s) and ``c`` (1/m), for the final approach to a stop.
     """
-    z, p, q, pxx, pxy, pyy, status = terrain_inline(tcode, fp, tb, x, y)
+    x, y, u, w, mass = st[ST_X], st[ST_Y], st[ST_U], st[ST_W], st[ST_M]
+    ru, rw = ref
+    z, p, q, pxx, pxy, pyy, status = surface_inline(ter, x, y)
     if status != 0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, z, 0.0, 0.0, 0.0, status, 0.0, 0.0, 0.0, 0.0
     w2 = 1.0 + p * p + q * q
@@ -102,11 +103,11 @@ def rhs(x, y, u, w, mass, ru, rw, tcode, fp, tb, cnt, prm, ecode):
         else:
             eu = 0.0
             ew = 0.0
-    n_fric = slot_normal_force(ecode, cnt, prm, q_curv, wn)
-    fric = slot_friction(ecode, cnt, prm, n_fric)
-    b = slot_viscous_drag(ecode, cnt, prm, mass)
-    c = slot_turbulent_drag(ecode, cnt, prm, mass)
-    dmass, km = slot_entrainment(ecode, cnt, prm, vs, mass)
+    n_fric = normal_force_slot(prm, q_curv, wn)
+    fric = friction_slot(prm, n_fric)
+    b = viscous_drag_slot(prm, mass)
+    c = turbulent_drag_slot(prm, mass)
+    dmass, km = entrainment_slot(prm, vs, mass)
     drag = b + c * vs + km
     gw = n_true * inv_w
     du = -gw * p - fric * eu - drag * u

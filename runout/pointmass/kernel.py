@@ -5,22 +5,35 @@ parameters ``fp2[m]``) and writes its results into ``out[m]``. :func:`run_parall
 with ``numba.prange``; :func:`run_serial` is the same loop without threads (single runs, and Dask
 chunks, whose workers already run side by side). Members share nothing but read-only inputs, and each
 writes only its own rows, so the results do not depend on the number of threads or on chunking.
+
+The drivers take four groups: ``members`` (indices into the member arrays), ``inputs = (tcode, fp2, tb,
+prm2, start2, num, geo)`` (terrain code, per-member surface parameters, surface table, per-member
+parameter rows, start rows, numerics, grid geometry), ``outputs = (rec, vis_node, vis_v, out)`` and the
+visit capacity per member ``vis_cap``. Every argument has one type whatever the terrain and effects,
+so each driver is compiled once (and cached).
 """
 
 from __future__ import annotations
 
 import numba
 import numpy as np
-from numba import literally, njit
+from numba import njit
 
-from numba.np.unsafe.ndarray import to_fixed_tuple
-
-from runout.pointmass.dispatch import counter_row, table_view
-from runout.pointmass.rasterize import compact_visits
 from runout.pointmass.layout import (
-    N_OUT,
-    N_PARAMS,
+    K_DROPPED,
+    K_LIFT,
+    K_NEXTID,
+    K_NMAIN,
+    K_NPEND,
+    K_NREC,
+    K_NVIS,
+    K_OVERFLOW,
+    K_REJECTED,
+    K_STEPS,
+    N_CTR,
     N_DT,
+    N_OUT,
+    N_PEND,
     N_RECORD,
     N_TMAX,
     O_DROPPED,
@@ -48,25 +61,6 @@ from runout.pointmass.layout import (
     P_SP_DEPTH,
     P_SP_INTERVAL,
     P_SP_MAXPTS,
-    S_M,
-    S_U,
-    S_W,
-    S_X,
-    S_Y,
-)
-from runout.pointmass.point import (
-    K_DROPPED,
-    K_OVERFLOW,
-    K_LIFT,
-    K_NEXTID,
-    K_NMAIN,
-    K_NPEND,
-    K_NREC,
-    K_NVIS,
-    K_REJECTED,
-    K_STEPS,
-    N_CTR,
-    N_PEND,
     Q_CURSOR,
     Q_DEPTH,
     Q_ID,
@@ -80,13 +74,28 @@ from runout.pointmass.point import (
     Q_WEIGHT,
     Q_X,
     Q_Y,
-    integrate_point,
+    S_M,
+    S_U,
+    S_W,
+    S_X,
+    S_Y,
+    ST_M,
+    ST_S,
+    ST_SH,
+    ST_X,
+    ST_Y,
 )
+from runout.pointmass.point import MAIN_PLAIN, MAIN_STORED, SUB_POINT, integrate_point
+from runout.pointmass.rasterize import compact_visits
 
 
 @njit(cache=True, error_model="numpy")
-def _member_attempt(m, tcode, fp, tb, cnt, prm, start2, num, geo, ecode, record, rec, spreading, cap_vis, cap_main):
-    """One attempt at member ``m`` with buffers of the given capacities (the caller retries on overflow)."""
+def _member_attempt(m, inp, start2, record, rec, spreading, cap_vis, cap_main):
+    """One attempt at member ``m`` with buffers of the given capacities (the caller retries on overflow).
+
+    ``inp = (ter, prm, num, geo)`` as :func:`runout.pointmass.point.integrate_point` takes it.
+    """
+    prm = inp[1]
     ctr = np.zeros(N_CTR, dtype=np.int64)
     ctr[K_NEXTID] = 1
     if spreading:
@@ -101,22 +110,23 @@ def _member_attempt(m, tcode, fp, tb, cnt, prm, start2, num, geo, ecode, record,
     o = np.zeros(N_OUT)
     s = start2[m]
     st0 = (s[S_X], s[S_Y], s[S_U], s[S_W], s[S_M], 0.0, 0.0)
+    main = (np.int64(0), np.int64(-1), np.int64(0), 1.0, np.int64(0),
+            np.int64(MAIN_STORED if spreading else MAIN_PLAIN))
     reason, t_end, st, z_end, z0, vmax = integrate_point(
-        np.int64(0), np.int64(-1), np.int64(0), 1.0, st0, 0.0, np.int64(0), np.int64(1 if spreading else -1),
-        tcode, fp, tb, cnt, prm, num, geo, ecode, record, rec, loc_node, loc_v, ctr, pend, mp, env, bin_m)
+        main, st0, 0.0, inp, (rec, loc_node, loc_v, ctr, pend, mp, env), (record, bin_m))
     o[O_T] = t_end
-    o[O_X] = st[0]
-    o[O_Y] = st[1]
+    o[O_X] = st[ST_X]
+    o[O_Y] = st[ST_Y]
     o[O_Z] = z_end
     o[O_Z0] = z0
     o[O_X0] = s[S_X]
     o[O_Y0] = s[S_Y]
-    o[O_SH] = st[6]
-    o[O_S] = st[5]
+    o[O_SH] = st[ST_SH]
+    o[O_S] = st[ST_S]
     o[O_VMAX] = vmax
-    o[O_MASS] = st[4]
+    o[O_MASS] = st[ST_M]
     o[O_REASON] = reason
-    total = st[4]
+    total = st[ST_M]
     vmax_all = vmax
     width = 0.0
     if ctr[K_NPEND] > 0 and ctr[K_OVERFLOW] == 0:
@@ -126,11 +136,11 @@ def _member_attempt(m, tcode, fp, tb, cnt, prm, start2, num, geo, ecode, record,
         while k < ctr[K_NPEND] and ctr[K_OVERFLOW] == 0:
             q = pend[k]
             sub = (q[Q_X], q[Q_Y], q[Q_U], q[Q_W], q[Q_M], q[Q_S], q[Q_SH])
+            pt = (np.int64(q[Q_ID]), np.int64(q[Q_PARENT]), np.int64(q[Q_DEPTH]), q[Q_WEIGHT],
+                  np.int64(q[Q_CURSOR]), np.int64(SUB_POINT))
             r2, t2, st2, z2, z02, vmax2 = integrate_point(
-                np.int64(q[Q_ID]), np.int64(q[Q_PARENT]), np.int64(q[Q_DEPTH]), q[Q_WEIGHT], sub, q[Q_T],
-                np.int64(q[Q_CURSOR]), np.int64(0), tcode, fp, tb, cnt, prm, num, geo, ecode,
-                record, rec, loc_node, loc_v, ctr, pend, mp, env, bin_m)
-            total += q[Q_WEIGHT] * st2[4]
+                pt, sub, q[Q_T], inp, (rec, loc_node, loc_v, ctr, pend, mp, env), (record, bin_m))
+            total += q[Q_WEIGHT] * st2[ST_M]
             if vmax2 > vmax_all:
                 vmax_all = vmax2
             k += 1
@@ -150,26 +160,23 @@ def _member_attempt(m, tcode, fp, tb, cnt, prm, start2, num, geo, ecode, record,
 
 
 @njit(cache=True, error_model="numpy")
-def integrate_member(i, m, tcode, fp2, tb, prm2, start2, num, geo, cnt2, ecode, nfp, rec, vis_node, vis_v,
-                     vis_cap, out):
+def integrate_member(i, m, inputs, outputs, vis_cap):
     """Run member ``m``; the ``i``-th of this call, its distinct visits go to ``vis_*[i * vis_cap:]``.
 
-    Integer arguments of the point calls are made ``np.int64`` so that numba compiles one
-    specialisation, not one per literal constant. ``out[m, O_VISITS]`` is the number of distinct nodes
-    the member reached; if it exceeds ``vis_cap``, only the first ``vis_cap`` (by node index) are stored
-    and the caller reruns the member with a larger buffer.
+    ``out[m, O_VISITS]`` is the number of distinct nodes the member reached; if it exceeds ``vis_cap``,
+    only the first ``vis_cap`` (by node index) are stored and the caller reruns the member with a larger
+    buffer.
     """
-    prm = to_fixed_tuple(prm2[m], N_PARAMS)
-    fp = to_fixed_tuple(fp2[m], nfp)
-    cnt = counter_row(ecode, cnt2, m)
-    tbv = table_view(tb)
+    tcode, fp2, tb, prm2, start2, num, geo = inputs
+    rec, vis_node, vis_v, out = outputs
+    prm = prm2[m]
+    inp = ((tcode, fp2[m], tb), prm, num, geo)
     record = num[N_RECORD] != 0.0 and m == 0
     spreading = prm[P_SP_DEPTH] > 0.0
     cap_vis = 1024
     cap_main = int(min(num[N_TMAX] / num[N_DT], 65536.0)) + 64 if spreading else 1
     while True:
-        ctr, loc_node, loc_v, o = _member_attempt(m, tcode, fp, tbv, cnt, prm, start2, num, geo, ecode, record, rec,
-                                                  spreading, cap_vis, cap_main)
+        ctr, loc_node, loc_v, o = _member_attempt(m, inp, start2, record, rec, spreading, cap_vis, cap_main)
         if ctr[K_OVERFLOW] == 0:
             break
         cap_vis *= 4
@@ -185,28 +192,14 @@ def integrate_member(i, m, tcode, fp2, tb, prm2, start2, num, geo, cnt2, ecode, 
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def run_parallel(members, tcode, fp2, tb, prm2, start2, num, geo, cnt2, ecode, nfp, rec, vis_node, vis_v, vis_cap,
-                 out):
-    """Run ``members`` (indices into the member arrays) in parallel (``numba.prange``).
-
-    ``tcode`` and ``ecode`` become literal types (one cached specialisation per terrain kernel and
-    effect combination).
-    """
-    tc = literally(tcode)
-    ec = literally(ecode)
-    nf = literally(nfp)
+def run_parallel(members, inputs, outputs, vis_cap):
+    """Run ``members`` (indices into the member arrays) in parallel (``numba.prange``)."""
     for i in numba.prange(members.size):
-        integrate_member(i, members[i], tc, fp2, tb, prm2, start2, num, geo, cnt2, ec, nf, rec, vis_node, vis_v,
-                         vis_cap, out)
+        integrate_member(i, members[i], inputs, outputs, vis_cap)
 
 
 @njit(cache=True, error_model="numpy")
-def run_serial(members, tcode, fp2, tb, prm2, start2, num, geo, cnt2, ecode, nfp, rec, vis_node, vis_v, vis_cap,
-               out):
+def run_serial(members, inputs, outputs, vis_cap):
     """Run ``members`` one after the other (same results as :func:`run_parallel`)."""
-    tc = literally(tcode)
-    ec = literally(ecode)
-    nf = literally(nfp)
     for i in range(members.size):
-        integrate_member(i, members[i], tc, fp2, tb, prm2, start2, num, geo, cnt2, ec, nf, rec, vis_node, vis_v,
-                         vis_cap, out)
+        integrate_member(i, members[i], inputs, outputs, vis_cap)

@@ -47,7 +47,44 @@ P_SP_HFAC = 15
 P_SP_DEPTH = 16
 P_SP_SHARE = 17
 P_SP_MAXPTS = 18
-N_PARAMS = 19
+# effect switches (1.0: the effect's law fills its slots, 0.0: the slot's no-op), written by the effects'
+# ``pack`` (runout.pointmass.protocol); the kernel reads them once per slot call
+P_ON_FRICTION = 19
+P_ON_CURVATURE = 20
+P_ON_VISCOUS = 21
+P_ON_TURBULENT = 22
+P_ON_ENTRAINMENT = 23
+P_ON_SPREADING = 24
+N_PARAMS = 25
+
+# -- the state of a point (a 7-tuple in the kernels) ----------------------------------------------------
+ST_X = 0           # horizontal position, m
+ST_Y = 1
+ST_U = 2           # horizontal velocity, m/s
+ST_W = 3
+ST_M = 4           # mass, kg
+ST_S = 5           # slid path length along the surface, m
+ST_SH = 6          # horizontal path length, m
+N_STATE = 7
+
+# -- the derivative of a state and the quantities the integrator checks (a 16-tuple, rhs) ---------------
+D_X = 0            # the first N_STATE entries are the time derivatives of the state entries ST_*
+D_Y = 1
+D_U = 2
+D_W = 3
+D_M = 4
+D_S = 5            # signed speed (continued through a stop inside a step)
+D_SH = 6           # signed horizontal speed
+D_Z = 7            # elevation, m
+D_SPEED = 8        # |v|, m/s
+D_NORMAL = 9       # constraint normal force per unit mass (g + Q)/W; negative: lift-off
+D_STIFF = 10       # stiffness rate of the RK4 sub-step guard, 1/s
+D_STATUS = 11      # terrain status (0 valid, 1 outside, 2 nodata)
+D_FRICTION = 12    # Coulomb deceleration mu N / M, m/s^2
+D_DVDT = 13        # rate of change of the speed, m/s^2
+D_B1 = 14          # speed-proportional deceleration coefficient b + k_m, 1/s
+D_C = 15           # quadratic deceleration coefficient c, 1/m
+N_DERIV = 16
 
 # -- start state (one row per member) ----------------------------------------------------------------
 S_X = 0
@@ -141,14 +178,31 @@ R_REASON = 10      # 0 while moving; the end reason on a point's last record
 R_WEIGHT = 11      # 1 for a mass-carrying point, 0 for a tracer
 N_REC = 12
 
-# -- slot counters (counting mode) ---------------------------------------------------------------------
-C_FRICTION = 0
-C_HOLD = 1
-C_NORMAL = 2
-C_VISCOUS = 3
-C_TURBULENT = 4
-C_ENTRAIN = 5
-C_SPREAD = 6
-N_COUNTERS = 7
-COUNTER_NAMES = ("friction", "static_hold", "normal_force", "viscous_drag", "turbulent_drag",
-                 "entrainment", "spreading")
+# -- per-member kernel counters (``ctr``, int64) -----------------------------------------------------------
+K_NREC = 0         # path records written (or needed)
+K_NVIS = 1         # visit entries used
+K_NPEND = 2        # sub-points spawned (rows of ``pend``)
+K_NEXTID = 3       # id of the next sub-point
+K_DROPPED = 4      # sub-points not spawned (point limit)
+K_STEPS = 5        # accepted steps
+K_REJECTED = 6     # rejected dopri5 steps
+K_NMAIN = 7        # main-path vertices stored
+K_LIFT = 8         # accepted steps that ended with a negative normal force
+K_OVERFLOW = 9     # 1: a buffer was full (the member is rerun with larger ones)
+N_CTR = 10
+
+# -- pending sub-points (``pend`` rows, FIFO) ------------------------------------------------------------
+Q_X = 0
+Q_Y = 1
+Q_U = 2
+Q_W = 3
+Q_M = 4
+Q_T = 5            # spawn time, s
+Q_DEPTH = 6
+Q_PARENT = 7
+Q_CURSOR = 8       # main-path segment to start projections from
+Q_WEIGHT = 9       # 1 mass-carrying, 0 tracer
+Q_S = 10
+Q_SH = 11
+Q_ID = 12
+N_PEND = 13

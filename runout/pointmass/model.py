@@ -1,8 +1,9 @@
 """The point-mass model in Python: a terrain, a set of effects and numerics, and the kernel they select.
 
 :class:`PointMassModel` packs the scene into the plain arrays of the kernels
-(:mod:`runout.pointmass.layout`), chooses the kernel specialisation (effect mask and terrain code,
-:mod:`runout.pointmass.dispatch`) and runs members serially or in parallel. Results come back as
+(:mod:`runout.pointmass.layout`): the terrain code and table (:mod:`runout.pointmass.surfaces`) and the
+member parameter rows with the effects' switches (:mod:`runout.pointmass.protocol`); the same compiled
+kernel runs every terrain and effect combination, serially or in parallel. Results come back as
 :class:`MemberResults` (per-member figures, distinct visited nodes with their largest speed, and the
 recorded paths of member 0 when asked).
 """
@@ -18,8 +19,15 @@ import numpy as np
 from dem_terrains.sampler import aligned_empty
 from runout.errors import InputError
 from runout.pointmass import layout as L
-from runout.pointmass.dispatch import COUNTING_BIT, effect_mask, resolve_slot, terrain_code, uses_table
-from runout.pointmass.slots import NOOPS, SLOT_NAMES
+from runout.pointmass.effects import EFFECTS, default_row
+from runout.pointmass.kernel import run_parallel, run_serial
+from runout.pointmass.protocol import SLOT_NAMES
+from runout.pointmass.surfaces import (
+    TERRAIN_KERNELS,
+    no_table,
+    terrain_code,
+    uses_table,
+)
 
 #: records of member 0 are taken at most this many (a larger need reruns member 0 once)
 MAX_RECORDS = 20_000_000
@@ -32,32 +40,6 @@ PARALLEL_MIN_MEMBERS = 64
 MEMBER_BLOCK = 2048
 #: size of the per-block visit buffers (node index + speed per slot: 16 bytes)
 VISIT_BUFFER_BYTES = 4e7
-
-
-#: argument positions of the kernel drivers that numba specialises as literals (tcode, ecode, nfp)
-_LITERAL_ARGS = (1, 9, 10)
-_ENTRY_POINTS: dict = {}
-
-
-def call_kernel(driver, args: tuple) -> None:
-    """Call a kernel driver, going straight to its compiled specialisation once it exists.
-
-    The drivers make the terrain code, the effect mask and the parameter count literal types
-    (``numba.literally``); a plain call would re-enter numba's compiler on every call to find the literal
-    specialisation (~10 ms). The compiled entry point is looked up once per argument-type key.
-    """
-    import numba
-    from numba.core import types
-
-    key = (driver, tuple(types.literal(a) if i in _LITERAL_ARGS else numba.typeof(a) for i, a in enumerate(args)))
-    entry = _ENTRY_POINTS.get(key)
-    if entry is not None:
-        entry(*args)
-        return
-    driver(*args)
-    compiled = driver.overloads.get(key[1])
-    if compiled is not None:
-        _ENTRY_POINTS[key] = compiled.entry_point
 
 
 @dataclass(frozen=True)
@@ -149,8 +131,9 @@ class MemberResults:
         Node indices (ascending per member) and the member's largest speed there (m/s).
     records : ndarray of shape (k, N_REC) or None
         Path records of member 0 (columns ``layout.R_*``) when recorded.
-    counters : ndarray of shape (n, N_COUNTERS) or None
-        Slot call counts of the counting build.
+    counters : None
+        Kept for callers that pass it on (the kernel has no counting build; see
+        :func:`runout.accuracy.effect_probes.pointmass_counts` for the proof of absent effects).
     n_nodes : int
         Number of grid nodes.
     """
@@ -160,7 +143,7 @@ class MemberResults:
     visit_nodes: np.ndarray
     visit_speeds: np.ndarray
     records: np.ndarray | None
-    counters: np.ndarray | None
+    counters: None
     n_nodes: int
 
     @property
@@ -193,28 +176,22 @@ class PointMassModel:
         Built effects (``EFFECTS.build(scene.effects)``), in registry order.
     numerics : Numerics
         Integration settings.
-    counting : bool
-        Build the counting variant (slot call counters, for tests).
     """
 
-    def __init__(self, terrain, effects: Mapping[str, object], numerics: Numerics, *, counting: bool = False):
+    def __init__(self, terrain, effects: Mapping[str, object], numerics: Numerics):
         self.terrain = terrain
         self.effects = dict(effects)
         self.numerics = numerics
-        self.counting = bool(counting)
-        self.ecode = effect_mask(self.effects, counting=self.counting)
         surface = terrain.surface
         # a DEM sampler's evaluator for hot loops (the same interpolant on cell coefficients), if it has one
         surface = getattr(surface, "fast_evaluator", surface)
         code = terrain_code(surface.kernel)
-        if not isinstance(code, int):
-            from runout.pointmass.dispatch import TERRAIN_KERNELS
-
+        if code is None:
             raise InputError(f"point-mass model: terrain {terrain.name!r} has a surface kernel "
                              f"{getattr(surface.kernel, '__name__', surface.kernel)!r} the model does not know; "
                              f"supported: {', '.join(k.__name__ for k in TERRAIN_KERNELS)}")
         self.tcode = code
-        self.table = ()
+        self.table = no_table()
         if uses_table(surface.kernel):
             # a writable copy whose rows keep the cache-line alignment of the sampler's coefficient table
             self.table = aligned_empty(np.shape(surface.table))
@@ -228,17 +205,23 @@ class PointMassModel:
 
     # -- what is compiled --------------------------------------------------------------------------
     def slot_functions(self) -> dict:
-        """The njit function in every slot of this model's kernel (no-ops for absent effects)."""
-        return {slot: resolve_slot(slot, self.ecode) for slot in SLOT_NAMES}
+        """The njit function every slot of the kernel calls in this model's runs (no-ops for absent effects).
+
+        Read from the switches of the packed parameter row, which is what the slot dispatchers test.
+        """
+        row = self.base_row()
+        chosen = {}
+        for name in EFFECTS.names():
+            effect = EFFECTS.spec(name).factory
+            on = row[effect.SWITCH] != 0.0
+            for slot in effect.SLOTS:
+                chosen[slot] = effect.SLOTS[slot] if on else effect.NOOPS[slot]
+        return {slot: chosen[slot] for slot in SLOT_NAMES}
 
     def kernel_effects(self) -> list[str]:
-        """Effects whose functions fill at least one kernel slot (what the kernel actually computes)."""
-        used = []
-        for name, effect in self.effects.items():
-            if any(resolve_slot(slot, self.ecode & ~COUNTING_BIT) is fn for slot, fn in effect.SLOTS.items()
-                   if fn is not NOOPS.get(slot)):
-                used.append(name)
-        return used
+        """Effects whose switch is on in the packed parameter row (what the kernel actually computes)."""
+        row = self.base_row()
+        return [name for name in EFFECTS.names() if row[EFFECTS.spec(name).factory.SWITCH] != 0.0]
 
     def base_row(self) -> np.ndarray:
         """The member parameter row of the effects' validated parameters."""
@@ -246,9 +229,7 @@ class PointMassModel:
 
     @staticmethod
     def pack_effects(effects: Mapping[str, object]) -> np.ndarray:
-        """A member parameter row from built effects (absent effects keep their neutral values)."""
-        from runout.pointmass.effects import default_row
-
+        """A member parameter row from built effects (absent effects keep their switches off)."""
         row = default_row()
         for effect in effects.values():
             effect.pack(row)
@@ -272,8 +253,6 @@ class PointMassModel:
         parallel : bool, optional
             Run members with ``numba.prange`` (default: from :data:`PARALLEL_MIN_MEMBERS` members on).
         """
-        from runout.pointmass.kernel import run_parallel, run_serial
-
         starts = np.array(starts, dtype=np.float64, order="C").reshape(-1, L.N_START)
         n = starts.shape[0]
         if n == 0:
@@ -286,7 +265,6 @@ class PointMassModel:
             raise InputError(f"point-mass model: parameter arrays of shapes {prm2.shape}, {fp2.shape} do not "
                              f"match {n} members")
         num = self.numerics.array(record)
-        counters = np.zeros((n if self.counting else 1, L.N_COUNTERS), dtype=np.int64)
         driver = run_parallel if (parallel if parallel is not None else n >= PARALLEL_MIN_MEMBERS) else run_serial
         rec_cap = self._record_capacity() if record else 1
         block = min(n, MEMBER_BLOCK)
@@ -295,11 +273,11 @@ class PointMassModel:
         rec = np.zeros((rec_cap, L.N_REC))
         vis_node = np.empty(block * vis_cap, dtype=np.int64)
         vis_v = np.empty(block * vis_cap)
-        args = (fp2, self.table, prm2, starts, num, self.geo, counters, self.ecode, int(fp2.shape[1]))
+        inputs = (np.int64(self.tcode), fp2, self.table, prm2, starts, num, self.geo)
         node_parts, speed_parts, over = [], [], []
         for a in range(0, n, block):
             members = np.arange(a, min(a + block, n), dtype=np.int64)
-            call_kernel(driver, (members, self.tcode, *args, rec, vis_node, vis_v, vis_cap, out))
+            driver(members, inputs, (rec, vis_node, vis_v, out), vis_cap)
             counts = out[members, L.O_VISITS].astype(np.int64)
             fits = counts <= vis_cap
             over.extend(members[~fits].tolist())
@@ -312,8 +290,7 @@ class PointMassModel:
                 raise InputError(f"point-mass model: the recorded path needs {need} rows (> {MAX_RECORDS}); "
                                  "use a larger numerics.dt_s or fewer sub-points")
             rec = np.zeros((need, L.N_REC))
-            counters[:] = 0
-            self._rerun(run_serial, np.array([0], dtype=np.int64), args, rec, out)
+            self._rerun(run_serial, np.array([0], dtype=np.int64), inputs, rec, out)
         counts = out[:, L.O_VISITS].astype(np.int64)
         offsets = np.zeros(n + 1, dtype=np.int64)
         np.cumsum(counts, out=offsets[1:])
@@ -327,28 +304,26 @@ class PointMassModel:
         nodes[at] = np.concatenate(node_parts)
         speeds[at] = np.concatenate(speed_parts)
         if over.size:
-            if self.counting:
-                counters[over] = 0
             cap2 = int(counts[over].max())
             vn2 = np.zeros(over.size * cap2, dtype=np.int64)
             vv2 = np.zeros(over.size * cap2)
             out2 = out.copy()
             rec2 = np.zeros((1, L.N_REC)) if not record else np.zeros((max(int(out[0, L.O_RECORDS]), 1), L.N_REC))
-            call_kernel(driver, (over, self.tcode, *args, rec2, vn2, vv2, cap2, out2))
+            driver(over, inputs, (rec2, vn2, vv2, out2), cap2)
             for k, m in enumerate(over):
                 a = k * cap2
                 nodes[offsets[m]:offsets[m + 1]] = vn2[a:a + counts[m]]
                 speeds[offsets[m]:offsets[m + 1]] = vv2[a:a + counts[m]]
         records = rec[:int(out[0, L.O_RECORDS])].copy() if record else None
         return MemberResults(out=out, visit_offsets=offsets, visit_nodes=nodes, visit_speeds=speeds,
-                             records=records, counters=counters if self.counting else None,
-                             n_nodes=self.n_nodes)
+                             records=records, counters=None, n_nodes=self.n_nodes)
 
-    def _rerun(self, driver, members, args, rec, out):
+    @staticmethod
+    def _rerun(driver, members, inputs, rec, out):
         vis_cap = max(int(out[members, L.O_VISITS].max()), 1)
         vn = np.zeros(members.size * vis_cap, dtype=np.int64)
         vv = np.zeros(members.size * vis_cap)
-        call_kernel(driver, (members, self.tcode, *args, rec, vn, vv, vis_cap, out))
+        driver(members, inputs, (rec, vn, vv, out), vis_cap)
 
     def _visit_capacity(self) -> int:
         nrows, ncols = int(self.geo[L.G_NROWS]), int(self.geo[L.G_NCOLS])

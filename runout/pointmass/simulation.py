@@ -13,14 +13,14 @@ from runout.pointmass.inputs import Start, build_start
 from runout.pointmass.model import MemberResults, Numerics, PointMassModel
 
 
-def model_from_scene(scene, terrain=None, *, counting: bool = False) -> tuple[object, PointMassModel]:
+def model_from_scene(scene, terrain=None) -> tuple[object, PointMassModel]:
     """The terrain of ``scene`` (built unless given) and the model of its effects and numerics."""
     from runout.scene.terrain import build_terrain
 
     if terrain is None:
         terrain = build_terrain(scene.terrain)
     effects = EFFECTS.build(scene.effects)
-    return terrain, PointMassModel(terrain, effects, Numerics.from_section(scene.numerics), counting=counting)
+    return terrain, PointMassModel(terrain, effects, Numerics.from_section(scene.numerics))
 
 
 @dataclass
@@ -139,9 +139,9 @@ class PathRun:
         return summary
 
 
-def run_path(scene, terrain=None, *, counting: bool = False) -> PathRun:
+def run_path(scene, terrain=None) -> PathRun:
     """Run the main path of ``scene`` (with its sub-points), recording every step."""
-    terrain, model = model_from_scene(scene, terrain, counting=counting)
+    terrain, model = model_from_scene(scene, terrain)
     start = build_start(terrain, scene.values.get("release"), scene.values.get("start"), scene.source)
     results = model.run(start.row()[None, :], record=True, parallel=False)
     return PathRun(scene=scene, terrain=terrain, model=model, start=start, results=results,

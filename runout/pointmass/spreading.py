@@ -20,6 +20,9 @@ branch from it "in one direction" (across the motion, the paper's Fig. 4):
 
 The paper's own criticism holds: B and C (and here epsilon) have no determination method; with suitable
 values the path and width look like a real avalanche (its Fig. 6), which is a qualitative statement.
+
+This module holds the ``spreading`` effect (schema, packing, laws), the dispatchers of its two slots and
+the geometry of branching and of the envelope.
 """
 
 from __future__ import annotations
@@ -29,9 +32,10 @@ import math
 import numpy as np
 from numba import njit
 
-from runout.pointmass.dispatch import terrain
+from runout.pointmass import layout as L
 from runout.pointmass.layout import (
     GRAVITY,
+    P_ON_SPREADING,
     P_SP_DEPTH,
     P_SP_EPS,
     P_SP_HFAC,
@@ -39,10 +43,13 @@ from runout.pointmass.layout import (
     P_SP_KA,
     P_SP_MODE,
 )
+from runout.pointmass.protocol import PointMassEffect, register
+from runout.pointmass.surfaces import surface_at
+from runout.scene.schema import Integer, Number, String, Table
 
 
 @njit(cache=True, error_model="numpy")
-def takeuchi_due(cnt, prm, depth, ds_since):
+def takeuchi_due(prm, depth, ds_since):
     """Spreading slot ``branch_due``: a point of ``depth`` branches after ``interval_m`` of path.
 
     ``ds_since`` is the horizontal path since the point's last branching (or its spawn).
@@ -51,7 +58,7 @@ def takeuchi_due(cnt, prm, depth, ds_since):
 
 
 @njit(cache=True, error_model="numpy")
-def takeuchi_lateral_speed(cnt, prm, speed, mass, w_norm):
+def takeuchi_lateral_speed(prm, speed, mass, w_norm):
     """Spreading slot ``lateral_speed``: ``u_s = epsilon V`` or ``sqrt(k_a g h cos(theta))``.
 
     ``h = M / (rho L w)`` (``prm[P_SP_HFAC] = 1/(rho L w)``), ``cos(theta) = 1 / W``.
@@ -63,7 +70,35 @@ def takeuchi_lateral_speed(cnt, prm, speed, mass, w_norm):
 
 
 @njit(cache=True, error_model="numpy")
-def lateral_children(x, y, u, w, p, q, offset, us, tcode, fp, tb):
+def no_branch(prm, depth, ds_since):
+    """No spreading."""
+    return False
+
+
+@njit(cache=True, error_model="numpy")
+def no_lateral_speed(prm, speed, mass, w_norm):
+    """Never called without spreading (``no_branch`` is False)."""
+    return 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def branch_due_slot(prm, depth, ds_since):
+    """Slot ``branch_due`` ``(prm, depth, path since the last branching) -> bool``."""
+    if prm[P_ON_SPREADING] != 0.0:
+        return takeuchi_due(prm, depth, ds_since)
+    return no_branch(prm, depth, ds_since)
+
+
+@njit(cache=True, error_model="numpy")
+def lateral_speed_slot(prm, speed, mass, w_norm):
+    """Slot ``lateral_speed`` ``(prm, V, M, W) -> u_s`` (m/s) of the spawned children."""
+    if prm[P_ON_SPREADING] != 0.0:
+        return takeuchi_lateral_speed(prm, speed, mass, w_norm)
+    return no_lateral_speed(prm, speed, mass, w_norm)
+
+
+@njit(cache=True, error_model="numpy")
+def lateral_children(x, y, u, w, p, q, offset, us, ter):
     """Positions and horizontal velocities of the two children of a point at ``(x, y)``.
 
     Returns ``(x1, y1, u1, w1, x2, y2, u2, w2, ok)``; ``ok`` is False when the motion is vertical to
@@ -85,7 +120,7 @@ def lateral_children(x, y, u, w, p, q, offset, us, tcode, fp, tb):
         sgn = 1.0 if k == 0 else -1.0
         cx = x + sgn * offset * lx
         cy = y + sgn * offset * ly
-        z, pc, qc, a, b, c, status = terrain(tcode, fp, tb, cx, cy)
+        z, pc, qc, a, b, c, status = surface_at(ter, cx, cy)
         if status != 0:
             return x, y, u, w, x, y, u, w, False
         # v' = v + sgn us l, re-projected on the tangent plane at the child
@@ -190,3 +225,51 @@ def envelope_from_paths(main_xy_sh: np.ndarray, points: list[tuple[np.ndarray, n
         for px, py in zip(np.asarray(x, float), np.asarray(y, float)):
             cursor = add_to_envelope(env, float(bin_m), mp, len(mp), int(cursor), float(px), float(py))
     return env
+
+
+# -- the effect ------------------------------------------------------------------------------------------
+def _active_pressure_inputs(section, path, ctx):
+    if section.lateral_speed == "active_pressure":
+        for key in ("flow_length_m", "flow_width_m"):
+            if section[key] is None:
+                raise ctx.error(f"{path}.{key}", "missing: lateral_speed = 'active_pressure' needs "
+                                                 "flow_length_m and flow_width_m (h = M / (rho L w))")
+
+
+@register("spreading", Table({
+    "interval_m": Number("horizontal path between branching events (m)", exclusive_minimum=0.0, default=10.0),
+    "offset_m": Number("lateral offset of a spawned sub-point from its parent (m)", minimum=0.0, default=0.0),
+    "lateral_speed": String("u_s = epsilon V, or the active-earth-pressure speed sqrt(k_a g h cos(theta))",
+                            choices=("epsilon", "active_pressure"), default="epsilon"),
+    "epsilon": Number("ratio u_s / V of the lateral spawn speed (-)", minimum=0.0, default=0.2),
+    "k_a": Number("active earth pressure coefficient (-)", exclusive_minimum=0.0, default=0.5),
+    "flow_length_m": Number("avalanche length L for h = M / (rho L w) (m)", exclusive_minimum=0.0, optional=True),
+    "flow_width_m": Number("avalanche width w for h = M / (rho L w) (m)", exclusive_minimum=0.0, optional=True),
+    "density_kg_per_m3": Number("flow density rho for h = M / (rho L w) (kg/m^3)", exclusive_minimum=0.0,
+                                default=200.0),
+    "depth": Integer("branching depth: 1 = only the main point branches", minimum=1, maximum=8, default=1),
+    "mass_share": Number("fraction of a mass-carrying parent's mass its two children take (0: tracers)",
+                         minimum=0.0, exclusive_maximum=1.0, default=0.0),
+    "max_points": Integer("largest number of points of one run (main + sub-points)", minimum=1,
+                          maximum=100000, default=400),
+}, checks=(_active_pressure_inputs,)), "lateral spreading by branching sub-points (Takeuchi et al. 1997, §2.5)")
+class Spreading(PointMassEffect):
+    """Branching sub-points across the motion (physics.md §2.5, reconstructed)."""
+
+    SWITCH = P_ON_SPREADING
+    SLOTS = {"branch_due": takeuchi_due, "lateral_speed": takeuchi_lateral_speed}
+    NOOPS = {"branch_due": no_branch, "lateral_speed": no_lateral_speed}
+    STATE = ("sub-points of a member (spawned, with a share of the parent's mass)", "spread width")
+
+    def pack_params(self, row) -> None:
+        p = self.params
+        row[L.P_SP_INTERVAL] = p.interval_m
+        row[L.P_SP_OFFSET] = p.offset_m
+        row[L.P_SP_MODE] = 0.0 if p.lateral_speed == "epsilon" else 1.0
+        row[L.P_SP_EPS] = p.epsilon
+        row[L.P_SP_KA] = p.k_a
+        if p.lateral_speed == "active_pressure":
+            row[L.P_SP_HFAC] = 1.0 / (p.density_kg_per_m3 * p.flow_length_m * p.flow_width_m)
+        row[L.P_SP_DEPTH] = float(p.depth)
+        row[L.P_SP_SHARE] = p.mass_share
+        row[L.P_SP_MAXPTS] = float(p.max_points)

@@ -3,7 +3,7 @@ r"""One integration step of a point: classical Runge-Kutta 4 and Dormand-Prince 
 The state of a point is the 7-tuple ``(x, y, u, w, M, s, sh)``: horizontal position (m), horizontal
 velocity (m/s), mass (kg), slid distance along the surface ``s`` and horizontal path length ``sh`` (m).
 A derivative is the 16-tuple returned by :func:`runout.pointmass.dynamics.rhs` (its first 7 entries are
-the state derivatives). Both steppers take the derivative at the start of the step and return the
+the state derivatives; names ``layout.ST_*`` and ``layout.D_*``). Both steppers take the derivative at the start of the step and return the
 derivative at its end, so each step costs 4 (RK4) or 6 (Dormand-Prince, first-same-as-last) evaluations.
 
 RK4 guards its stability: when the stiffness rate ``lambda = b + 2 c V + |k_m| + mu N / (M V)`` (1/s)
@@ -16,6 +16,10 @@ instead of stopping).
 Dormand-Prince 5(4) (Dormand & Prince 1980, J. Comp. Appl. Math. 6, 19-26; Hairer, Nørsett & Wanner,
 Solving ODEs I, Table 5.2) returns the 5th-order solution and the RMS norm of the embedded error scaled
 by ``atol + rtol |y|`` over position, velocity and mass.
+
+Every stepper takes the state ``st``, the start derivative, the step ``h``, the reference direction
+``ref = (ru, rw)``, the terrain ``ter`` and the member parameter row ``prm``; :func:`advance` picks the
+method from the integration settings ``cfg`` (:func:`settings`).
 """
 
 from __future__ import annotations
@@ -25,6 +29,16 @@ import math
 from numba import njit
 
 from runout.pointmass.dynamics import rhs
+from runout.pointmass.layout import (
+    D_STATUS,
+    D_STIFF,
+    METHOD_RK4,
+    N_ATOL_V,
+    N_ATOL_X,
+    N_MAX_SUB,
+    N_METHOD,
+    N_RTOL,
+)
 
 # Dormand-Prince 5(4) tableau
 A21 = 1.0 / 5.0
@@ -44,28 +58,42 @@ def _at(st, h, d):
             st[5] + h * d[5], st[6] + h * d[6])
 
 
-@njit(cache=True, error_model="numpy")
-def _eval(st, ru, rw, tcode, fp, tb, cnt, prm, ecode):
-    return rhs(st[0], st[1], st[2], st[3], st[4], ru, rw, tcode, fp, tb, cnt, prm, ecode)
+@njit(cache=True, inline="always", error_model="numpy")
+def settings(num, m_tol):
+    """The integration settings of a point: ``(method, max_sub, rtol, atol_x, atol_v, atol_m)``.
+
+    ``num`` is the numerics array (``layout.N_*``), ``m_tol`` the mass tolerance of the point.
+    """
+    return int(num[N_METHOD]), int(num[N_MAX_SUB]), num[N_RTOL], num[N_ATOL_X], num[N_ATOL_V], m_tol
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def rk4_single(st, d1, h, ru, rw, tcode, fp, tb, cnt, prm, ecode):
+def advance(cfg, st, d1, h, ref, ter, prm):
+    """One step of the configured method; returns ``(state, end_derivative, status, error_norm)``."""
+    method, max_sub, rtol, atol_x, atol_v, atol_m = cfg
+    if method == METHOD_RK4:
+        new, de, status = rk4_step(st, d1, h, max_sub, ref, ter, prm)
+        return new, de, status, 0.0
+    return dopri5_step(st, d1, h, rtol, atol_x, atol_v, atol_m, ref, ter, prm)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def rk4_single(st, d1, h, ref, ter, prm):
     """One classical RK4 step of size ``h`` from ``st`` with start derivative ``d1``.
 
     Returns ``(state, end_derivative, status)``; status is the first non-zero terrain status met by a
     stage (the returned state is then meaningless).
     """
     hh = 0.5 * h
-    d2 = _eval(_at(st, hh, d1), ru, rw, tcode, fp, tb, cnt, prm, ecode)
-    if d2[11] != 0:
-        return st, d2, d2[11]
-    d3 = _eval(_at(st, hh, d2), ru, rw, tcode, fp, tb, cnt, prm, ecode)
-    if d3[11] != 0:
-        return st, d3, d3[11]
-    d4 = _eval(_at(st, h, d3), ru, rw, tcode, fp, tb, cnt, prm, ecode)
-    if d4[11] != 0:
-        return st, d4, d4[11]
+    d2 = rhs(_at(st, hh, d1), ref, ter, prm)
+    if d2[D_STATUS] != 0:
+        return st, d2, d2[D_STATUS]
+    d3 = rhs(_at(st, hh, d2), ref, ter, prm)
+    if d3[D_STATUS] != 0:
+        return st, d3, d3[D_STATUS]
+    d4 = rhs(_at(st, h, d3), ref, ter, prm)
+    if d4[D_STATUS] != 0:
+        return st, d4, d4[D_STATUS]
     k = h / 6.0
     new = (st[0] + k * (d1[0] + 2.0 * d2[0] + 2.0 * d3[0] + d4[0]),
            st[1] + k * (d1[1] + 2.0 * d2[1] + 2.0 * d3[1] + d4[1]),
@@ -74,18 +102,18 @@ def rk4_single(st, d1, h, ru, rw, tcode, fp, tb, cnt, prm, ecode):
            st[4] + k * (d1[4] + 2.0 * d2[4] + 2.0 * d3[4] + d4[4]),
            st[5] + k * (d1[5] + 2.0 * d2[5] + 2.0 * d3[5] + d4[5]),
            st[6] + k * (d1[6] + 2.0 * d2[6] + 2.0 * d3[6] + d4[6]))
-    de = _eval(new, ru, rw, tcode, fp, tb, cnt, prm, ecode)
-    return new, de, de[11]
+    de = rhs(new, ref, ter, prm)
+    return new, de, de[D_STATUS]
 
 
 @njit(cache=True, error_model="numpy")
-def rk4_step(st, d1, h, max_sub, ru, rw, tcode, fp, tb, cnt, prm, ecode):
+def rk4_step(st, d1, h, max_sub, ref, ter, prm):
     """RK4 over ``h`` in ``ceil(lambda h)`` sub-steps when the start stiffness requires it (1 usually).
 
     Returns ``(state, end_derivative, status)``.
     """
     n = 1
-    lam_h = d1[10] * h
+    lam_h = d1[D_STIFF] * h
     if not lam_h <= max_sub:
         n = max_sub
     elif lam_h > 1.0:
@@ -93,41 +121,41 @@ def rk4_step(st, d1, h, max_sub, ru, rw, tcode, fp, tb, cnt, prm, ecode):
     hs = h / n
     new, de, status = st, d1, 0
     for _ in range(n):
-        new, de, status = rk4_single(new, de, hs, ru, rw, tcode, fp, tb, cnt, prm, ecode)
+        new, de, status = rk4_single(new, de, hs, ref, ter, prm)
         if status != 0:
             break
     return new, de, status
 
 
 @njit(cache=True, error_model="numpy")
-def dopri5_step(st, d1, h, rtol, atol_x, atol_v, atol_m, ru, rw, tcode, fp, tb, cnt, prm, ecode):
+def dopri5_step(st, d1, h, rtol, atol_x, atol_v, atol_m, ref, ter, prm):
     """One Dormand-Prince 5(4) step; returns ``(state, end_derivative, status, error_norm)``."""
     s0 = st
-    d2 = _eval((s0[0] + h * A21 * d1[0], s0[1] + h * A21 * d1[1], s0[2] + h * A21 * d1[2],
+    d2 = rhs((s0[0] + h * A21 * d1[0], s0[1] + h * A21 * d1[1], s0[2] + h * A21 * d1[2],
                 s0[3] + h * A21 * d1[3], s0[4] + h * A21 * d1[4], s0[5] + h * A21 * d1[5],
-                s0[6] + h * A21 * d1[6]), ru, rw, tcode, fp, tb, cnt, prm, ecode)
-    if d2[11] != 0:
-        return st, d2, d2[11], 0.0
-    d3 = _eval(_comb(s0, h, d1, A31, d2, A32, d2, 0.0, d2, 0.0, d2, 0.0),
-               ru, rw, tcode, fp, tb, cnt, prm, ecode)
-    if d3[11] != 0:
-        return st, d3, d3[11], 0.0
-    d4 = _eval(_comb(s0, h, d1, A41, d2, A42, d3, A43, d3, 0.0, d3, 0.0),
-               ru, rw, tcode, fp, tb, cnt, prm, ecode)
-    if d4[11] != 0:
-        return st, d4, d4[11], 0.0
-    d5 = _eval(_comb(s0, h, d1, A51, d2, A52, d3, A53, d4, A54, d4, 0.0),
-               ru, rw, tcode, fp, tb, cnt, prm, ecode)
-    if d5[11] != 0:
-        return st, d5, d5[11], 0.0
-    d6 = _eval(_comb(s0, h, d1, A61, d2, A62, d3, A63, d4, A64, d5, A65),
-               ru, rw, tcode, fp, tb, cnt, prm, ecode)
-    if d6[11] != 0:
-        return st, d6, d6[11], 0.0
+                s0[6] + h * A21 * d1[6]), ref, ter, prm)
+    if d2[D_STATUS] != 0:
+        return st, d2, d2[D_STATUS], 0.0
+    d3 = rhs(_comb(s0, h, d1, A31, d2, A32, d2, 0.0, d2, 0.0, d2, 0.0),
+               ref, ter, prm)
+    if d3[D_STATUS] != 0:
+        return st, d3, d3[D_STATUS], 0.0
+    d4 = rhs(_comb(s0, h, d1, A41, d2, A42, d3, A43, d3, 0.0, d3, 0.0),
+               ref, ter, prm)
+    if d4[D_STATUS] != 0:
+        return st, d4, d4[D_STATUS], 0.0
+    d5 = rhs(_comb(s0, h, d1, A51, d2, A52, d3, A53, d4, A54, d4, 0.0),
+               ref, ter, prm)
+    if d5[D_STATUS] != 0:
+        return st, d5, d5[D_STATUS], 0.0
+    d6 = rhs(_comb(s0, h, d1, A61, d2, A62, d3, A63, d4, A64, d5, A65),
+               ref, ter, prm)
+    if d6[D_STATUS] != 0:
+        return st, d6, d6[D_STATUS], 0.0
     new = _comb(s0, h, d1, B1, d3, B3, d4, B4, d5, B5, d6, B6)
-    d7 = _eval(new, ru, rw, tcode, fp, tb, cnt, prm, ecode)
-    if d7[11] != 0:
-        return st, d7, d7[11], 0.0
+    d7 = rhs(new, ref, ter, prm)
+    if d7[D_STATUS] != 0:
+        return st, d7, d7[D_STATUS], 0.0
     err = (_err(h, d1[0], d3[0], d4[0], d5[0], d6[0], d7[0], s0[0], new[0], atol_x, rtol)
            + _err(h, d1[1], d3[1], d4[1], d5[1], d6[1], d7[1], s0[1], new[1], atol_x, rtol)
            + _err(h, d1[2], d3[2], d4[2], d5[2], d6[2], d7[2], s0[2], new[2], atol_v, rtol)

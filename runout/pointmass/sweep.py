@@ -40,7 +40,17 @@ from typing import Any
 import numpy as np
 
 from runout.errors import InputError
-from runout.scene.schema import Array, Boolean, Context, Integer, Number, Spec, String, Table, _show
+from runout.scene.schema import (
+    Array,
+    Boolean,
+    Context,
+    Integer,
+    Number,
+    Spec,
+    String,
+    Table,
+    _show,
+)
 
 
 class VaryTable(Spec):

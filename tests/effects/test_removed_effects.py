@@ -1,9 +1,10 @@
 """A scene without an effect never calls that effect's kernel, for every model.
 
 Each model's scene with all its effects (runout/accuracy/effect_probes.py) is run with one effect removed
-at a time (and the effects that require it); the kernels run are counted: the counting build of the
-point-mass kernel, counting wrappers around the MPS kernels, and a counter per effect around the granular
-contact stage (whose compiled variant binds each law or its no-op) and gravity. Asserted: every removed
+at a time (and the effects that require it); the kernels run are counted: the point-mass kernel's
+Python source under a profile hook that counts every call of each effect's laws, counting wrappers
+around the MPS kernels, and a counter per effect around the granular contact stage (whose compiled
+variant binds each law or its no-op) and gravity. Asserted: every removed
 effect's counter is 0, every remaining one's is at least one call per step.
 """
 
@@ -68,17 +69,16 @@ def test_granular(removed):
 @pytest.mark.usefixtures("pointmass_kernels")
 @pytest.mark.parametrize("removed", P.all_effects("pointmass"))
 def test_pointmass(removed):
-    from runout.pointmass import slots
-
     scene = P.pointmass_scene(P.without("pointmass", removed))
     result = P.pointmass_counts(scene)
     gone, remaining = _check("pointmass", removed, result)
     run = result["run"]
-    # the kernel's slots of the removed effects hold the no-ops (what was compiled), and the summary says so
+    # the slots of the removed effects call their no-ops, and the summary says so
     functions = run.model.slot_functions()
     for name in gone:
-        for slot in P.registry("pointmass").spec(name).factory.SLOTS:
-            assert functions[slot] is slots.NOOPS[slot]
+        effect = P.registry("pointmass").spec(name).factory
+        for slot in effect.SLOTS:
+            assert functions[slot] is effect.NOOPS[slot]
     assert run.model.kernel_effects() == list(remaining)
     assert result["counters"]["friction"] >= 4 * result["steps"] or "friction" in gone   # 4 RK4 stages
 

@@ -173,7 +173,7 @@ def test_stiff_viscosity_relaxes_to_the_viscous_terminal_speed():
 def test_final_approach_closed_form_against_quadrature(a, b, c):
     from scipy.integrate import quad
 
-    from runout.pointmass.point import stop_1d
+    from runout.pointmass.events import stop_1d
 
     v0 = 0.8
     tau, s = stop_1d(v0, a, b, c)

@@ -1,4 +1,4 @@
-"""Terrain codes of the point-mass kernels: stable codes, the DEM path on the sampler's cell coefficient table.
+"""Terrain codes of the point-mass kernel: stable codes, the DEM path on the sampler's cell coefficient table.
 
 No kernel is compiled here (the models are built, not run): the DEM runs of test_dem.py and the other
 suites run the step these tests set up.
@@ -12,8 +12,8 @@ from landlab import RasterModelGrid
 from dem_terrains import BicubicSampler, ParabolicValley, Terrain
 from dem_terrains.raster import grid_transform
 from dem_terrains.sampler import bicubic_coeff_kernel, bicubic_kernel
-from runout.pointmass.dispatch import TERRAIN_KERNELS, terrain_code, uses_table
 from runout.pointmass.model import Numerics, PointMassModel
+from runout.pointmass.surfaces import TERRAIN_KERNELS, terrain_code, uses_table
 
 
 def _model(surface, grid):
@@ -47,4 +47,22 @@ def test_dem_model_passes_an_aligned_copy_of_the_coefficient_table():
 def test_analytic_model_passes_no_table():
     valley = ParabolicValley(length_m=100, width_m=50, slope_deg=30, curvature_per_m=0.01, spacing_m=10.0)
     model = _model(valley, valley.to_grid())
-    assert model.table == () and model.tcode == 3
+    assert model.table.shape == (1, 1) and model.tcode == 3      # a dummy: one array type for every terrain
+
+
+def test_unknown_surface_kernel_is_refused():
+    from types import SimpleNamespace
+
+    import pytest
+
+    from runout.errors import InputError
+
+    def other_kernel(fparams, table, x, y):
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0
+
+    valley = ParabolicValley(length_m=100, width_m=50, slope_deg=30, curvature_per_m=0.01, spacing_m=10.0)
+    surface = SimpleNamespace(kernel=other_kernel, fparams=valley.fparams)
+    terrain = SimpleNamespace(name="other", surface=surface, grid=valley.to_grid())
+    assert terrain_code(other_kernel) is None
+    with pytest.raises(InputError, match="does not know"):
+        PointMassModel(terrain, {}, Numerics())

@@ -1,0 +1,81 @@
+"""The terrain surfaces the point-mass kernel knows, chosen per run by a code (no specialisation).
+
+The kernel gets the terrain as one tuple ``ter = (tcode, fp, tb)``: the code of its surface kernel (the
+index in :data:`TERRAIN_KERNELS`), the member's surface parameters ``fp`` (1-D float64) and the surface's
+table ``tb`` (2-D float64: the DEM sampler's coefficients; a 1 x 1 dummy for analytic surfaces).
+:func:`surface_inline` evaluates it with a branch on the code, so one compiled kernel serves every
+terrain; the DEM sampler's body is inlined there (``dem_terrains.sampler.INLINE_BODIES``). Every surface
+kernel returns ``(z, z_x, z_y, z_xx, z_xy, z_yy, status)`` (protocol of :mod:`dem_terrains.surface`).
+
+A new analytic surface: append its kernel to :data:`TERRAIN_KERNELS` and a branch to
+:func:`surface_inline` (codes are positions: keep the order).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from dem_terrains.analytic.bowl import bowl_kernel
+from dem_terrains.analytic.flat import flat_kernel
+from dem_terrains.analytic.hockey_stick import hockey_stick_kernel
+from dem_terrains.analytic.inclined_plane import inclined_plane_kernel
+from dem_terrains.analytic.parabola import parabola_kernel
+from dem_terrains.analytic.parabolic_valley import parabolic_valley_kernel
+from dem_terrains.sampler import INLINE_BODIES, bicubic_coeff_kernel, bicubic_kernel
+
+#: Terrain kernels with a stable code (their index); keep the order, append new ones at the end.
+TERRAIN_KERNELS = (bicubic_kernel, flat_kernel, inclined_plane_kernel, parabolic_valley_kernel,
+                   parabola_kernel, hockey_stick_kernel, bowl_kernel, bicubic_coeff_kernel)
+
+#: Terrain kernels that read their ``table`` (DEM samplers); the others get :data:`NO_TABLE`
+TABLE_KERNELS = (bicubic_kernel, bicubic_coeff_kernel)
+
+T_BICUBIC, T_FLAT, T_PLANE, T_VALLEY, T_PARABOLA, T_HOCKEY, T_BOWL, T_COEFF = range(8)
+
+_coeff_body = INLINE_BODIES[bicubic_coeff_kernel]
+
+
+def no_table() -> np.ndarray:
+    """The table of an analytic surface (unused by its kernel; one array type for every terrain)."""
+    return np.zeros((1, 1))
+
+
+def uses_table(kernel) -> bool:
+    """Whether a terrain kernel reads its table (a DEM sampler), so that the model must pass it."""
+    return any(known is kernel for known in TABLE_KERNELS)
+
+
+def terrain_code(kernel) -> int | None:
+    """The code of a terrain kernel, or None if the point-mass model does not know it."""
+    for i, known in enumerate(TERRAIN_KERNELS):
+        if known is kernel:
+            return i
+    return None
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def surface_inline(ter, x, y):
+    """The surface ``ter = (tcode, fp, tb)`` at (x, y), inlined into the caller (the step's right-hand side)."""
+    tcode, fp, tb = ter
+    if tcode == T_COEFF:
+        return _coeff_body(fp, tb, x, y)
+    if tcode == T_VALLEY:
+        return parabolic_valley_kernel(fp, tb, x, y)
+    if tcode == T_PLANE:
+        return inclined_plane_kernel(fp, tb, x, y)
+    if tcode == T_BICUBIC:
+        return bicubic_kernel(fp, tb, x, y)
+    if tcode == T_FLAT:
+        return flat_kernel(fp, tb, x, y)
+    if tcode == T_PARABOLA:
+        return parabola_kernel(fp, tb, x, y)
+    if tcode == T_HOCKEY:
+        return hockey_stick_kernel(fp, tb, x, y)
+    return bowl_kernel(fp, tb, x, y)
+
+
+@njit(cache=True, error_model="numpy")
+def surface_at(ter, x, y):
+    """The surface ``ter`` at (x, y) (a call; used outside the right-hand side)."""
+    return surface_inline(ter, x, y)
