@@ -107,7 +107,9 @@ N_RECORD = 8       # 1: record the path of member 0
 N_MAX_SUB = 9      # largest number of stability sub-steps per rk4 step
 N_STOP_RTOL = 10   # a velocity reversal is a stop when |v| at the root < this x the speed at step start
 N_LIFT_END = 11    # 1: a negative normal force ends the path (lift_off); 0: the point keeps to the surface
-N_SIZE = 12
+N_LIFT_HEIGHT = 12  # lift-off tolerance, m: 0 ends at the first negative normal force (exact surfaces);
+                    # > 0 (DEMs) ends once the flight height of a free point exceeds it
+N_SIZE = 13
 
 METHOD_RK4 = 0
 METHOD_DOPRI5 = 1

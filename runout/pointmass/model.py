@@ -40,6 +40,12 @@ PARALLEL_MIN_MEMBERS = 64
 MEMBER_BLOCK = 2048
 #: size of the per-block visit buffers (node index + speed per slot: 16 bytes)
 VISIT_BUFFER_BYTES = 4e7
+#: lift-off tolerance on a DEM, in cells: with ``lift_off = "end"`` a path ends when a free point would
+#: fly higher than this above the surface. The bicubic interpolant of a slope break of ``Δ = tan α``
+#: dips up to ``(2/27) Δ dx`` below the incoming slope line (a Hermite cubic with the central-difference
+#: slope at the break node), a spurious convex bump whose negative normal force at speed ended paths at
+#: ordinary slope feet; a real crest separates the flight without bound.
+LIFT_HEIGHT_CELLS = 0.25
 
 
 @dataclass(frozen=True)
@@ -202,6 +208,9 @@ class PointMassModel:
         nrows, ncols = grid.shape
         self.geo = np.array([x0, y0, float(grid.dx), float(ncols), float(nrows)])
         self.n_nodes = int(grid.number_of_nodes)
+        #: lift-off tolerance (m): 0 on exact surfaces; on a DEM a fraction of the cell (see
+        #: :data:`LIFT_HEIGHT_CELLS`), above the dip of the interpolant at a slope break
+        self.lift_height_m = LIFT_HEIGHT_CELLS * float(grid.dx) if uses_table(surface.kernel) else 0.0
 
     # -- what is compiled --------------------------------------------------------------------------
     def slot_functions(self) -> dict:
@@ -265,6 +274,7 @@ class PointMassModel:
             raise InputError(f"point-mass model: parameter arrays of shapes {prm2.shape}, {fp2.shape} do not "
                              f"match {n} members")
         num = self.numerics.array(record)
+        num[L.N_LIFT_HEIGHT] = self.lift_height_m
         driver = run_parallel if (parallel if parallel is not None else n >= PARALLEL_MIN_MEMBERS) else run_serial
         rec_cap = self._record_capacity() if record else 1
         block = min(n, MEMBER_BLOCK)

@@ -52,6 +52,7 @@ from runout.pointmass.layout import (
     G_NROWS,
     G_X0,
     G_Y0,
+    GRAVITY,
     K_DROPPED,
     K_LIFT,
     K_NEXTID,
@@ -65,6 +66,7 @@ from runout.pointmass.layout import (
     METHOD_RK4,
     N_DT,
     N_LIFT_END,
+    N_LIFT_HEIGHT,
     N_MIN_MASS,
     N_MIN_SPEED,
     N_STOP_RTOL,
@@ -131,10 +133,36 @@ from runout.pointmass.surfaces import surface_at
 #: consecutive restarts from rest without progress after which the point counts as stopped
 MAX_IDLE_RESTARTS = 8
 
+
 #: what ``is_main`` of a point means for its path: stored as the main path, widening the envelope, neither
 MAIN_STORED = 1
 SUB_POINT = 0
 MAIN_PLAIN = -1
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _launch(ter, st, t):
+    """The launch of a free point from ``st`` at time ``t``: ``(x, y, z, u, w, zdot, t)``."""
+    z, p, q, a, b, c, status = surface_at(ter, st[ST_X], st[ST_Y])
+    return st[ST_X], st[ST_Y], z, st[ST_U], st[ST_W], p * st[ST_U] + q * st[ST_W], t
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _flight_height(ter, launch, t):
+    r"""Height above the surface at time ``t`` of a free point launched at ``launch`` (:func:`_launch`).
+
+    The point flies on its ballistic parabola ``x = x_0 + u_0 	au``, ``y = y_0 + w_0 	au``,
+    ``z = z_0 + \dot z_0 	au - g 	au^2 / 2`` (no resistance in the air); the height is
+    ``z - f(x, y)``, 0 off the valid surface.
+    """
+    x0, y0, z0, u0, w0, zdot0, t0 = launch
+    tf = t - t0
+    xb = x0 + u0 * tf
+    yb = y0 + w0 * tf
+    zs, p, q, a, b, c, status = surface_at(ter, xb, yb)
+    if status != 0:
+        return 0.0
+    return z0 + zdot0 * tf - 0.5 * GRAVITY * tf * tf - zs
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -337,7 +365,14 @@ def integrate_point(pt, st, t0, inp, bufs, opts):
     dt = num[N_DT]
     tmax = num[N_TMAX]
     lift_end = num[N_LIFT_END] != 0.0
-    lim = (num[N_MIN_MASS] * st[ST_M], lift_end, num[N_STOP_RTOL], num[N_MIN_SPEED])
+    lift_height = num[N_LIFT_HEIGHT]
+    # exact surfaces: lift-off is the event N < 0 (located); DEMs: the flight height exceeds lift_height
+    lift_exact = lift_end and lift_height <= 0.0
+    lift_hop = lift_end and lift_height > 0.0
+    flying = False
+    launch = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    flight = 0.0
+    lim = (num[N_MIN_MASS] * st[ST_M], lift_exact, num[N_STOP_RTOL], num[N_MIN_SPEED])
     cfg = settings(num, 1e-9 * max(st[ST_M], 1e-300))
     ref = (st[ST_U], st[ST_W])
     at_rest = st[ST_U] == 0.0 and st[ST_W] == 0.0
@@ -347,7 +382,7 @@ def integrate_point(pt, st, t0, inp, bufs, opts):
     reason = REASON_RUNNING
     if d[D_STATUS] != 0:
         reason = _status_reason(d[D_STATUS])
-    elif lift_end and d[D_NORMAL] < 0.0:
+    elif lift_exact and d[D_NORMAL] < 0.0:
         reason = REASON_LIFT_OFF
     moving = np.int64(0)
     nvis = ctr[K_NVIS]
@@ -409,6 +444,14 @@ def integrate_point(pt, st, t0, inp, bufs, opts):
             vmax = de[D_SPEED]
         if de[D_NORMAL] < 0.0:
             ctr[K_LIFT] += 1
+        if lift_hop:
+            # the free point launched where the normal force turned negative: flying, landed, or away
+            flight = _flight_height(ter, launch, t) if flying else 0.0
+            if flying and flight <= 0.0:
+                flying = False
+            if not flying and de[D_NORMAL] < 0.0:
+                flying = True
+                launch = _launch(ter, st, t)
         nvis, last = _visit_step(geo, vis_node, vis_v, nvis, last, ctr, old, st, v_start, de[D_SPEED])
         cursor = _track(is_main, mp, env, bin_m, ctr, cursor, st)
         # -- events and branching -------------------------------------------------------------------------
@@ -418,6 +461,8 @@ def integrate_point(pt, st, t0, inp, bufs, opts):
             reason = REASON_LIFT_OFF
         elif event == EV_MASS:
             reason = REASON_MASS_EXHAUSTED
+        elif lift_hop and flight > lift_height:
+            reason = REASON_LIFT_OFF
         elif event == EV_REVERSAL or event == EV_SLOW or event == EV_QSTOP:
             st = (st[ST_X], st[ST_Y], 0.0, 0.0, st[ST_M], st[ST_S], st[ST_SH])
             at_rest = True
