@@ -140,14 +140,14 @@ SUB_POINT = 0
 MAIN_PLAIN = -1
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _launch(ter, st, t):
     """The launch of a free point from ``st`` at time ``t``: ``(x, y, z, u, w, zdot, t)``."""
     z, p, q, a, b, c, status = surface_at(ter, st[ST_X], st[ST_Y])
     return st[ST_X], st[ST_Y], z, st[ST_U], st[ST_W], p * st[ST_U] + q * st[ST_W], t
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _flight_height(ter, launch, t):
     r"""Height above the surface at time ``t`` of a free point launched at ``launch`` (:func:`_launch`).
 
@@ -306,19 +306,17 @@ def _spawn(st, t, depth, pid, weight, cursor, us, prm, pend, ctr, ter):
     return mass - given
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _branch(pt, cursor, st, de, t, sh_branch, ter, prm, pend, ctr):
-    """Spawn children when the point's branching is due; returns ``(state, sh_branch, need_eval)``."""
+@njit(cache=True, error_model="numpy")
+def _branch(pt, cursor, st, de, t, ter, prm, pend, ctr):
+    """Spawn the children of a point whose branching is due; returns ``(state, need_eval)``."""
     pid, parent, depth, weight, cursor0, is_main = pt
-    if not branch_due_slot(prm, depth, st[ST_SH] - sh_branch):
-        return st, sh_branch, False
     zz, p, q, a, b, c, s4 = surface_at(ter, st[ST_X], st[ST_Y])
     us = lateral_speed_slot(prm, de[D_SPEED], st[ST_M], math.sqrt(1.0 + p * p + q * q))
     seg = ctr[K_NMAIN] - 2 if is_main == MAIN_STORED else cursor
     mass = _spawn(st, t, depth, pid, weight, max(seg, 0), us, prm, pend, ctr, ter)
     if mass != st[ST_M]:
-        return (st[ST_X], st[ST_Y], st[ST_U], st[ST_W], mass, st[ST_S], st[ST_SH]), st[ST_SH], True
-    return st, st[ST_SH], False
+        return (st[ST_X], st[ST_Y], st[ST_U], st[ST_W], mass, st[ST_S], st[ST_SH]), True
+    return st, False
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -471,8 +469,9 @@ def integrate_point(pt, st, t0, inp, bufs, opts):
             need_eval = True
         else:
             ref = (st[ST_U], st[ST_W])
-            st, sh_branch, spawned = _branch(pt, cursor, st, de, t, sh_branch, ter, prm, pend, ctr)
-            need_eval = need_eval or spawned
+            if branch_due_slot(prm, depth, st[ST_SH] - sh_branch):
+                sh_branch = st[ST_SH]
+                st, need_eval = _branch(pt, cursor, st, de, t, ter, prm, pend, ctr)
         if record and reason == REASON_RUNNING:
             _record(rec, ctr, t, pid, parent, st, de[D_Z], 0.0 if at_rest else de[D_SPEED], moving, weight)
     if record:

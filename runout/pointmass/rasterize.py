@@ -34,17 +34,6 @@ def nearest_node(geo, x, y):
     return nearest_node_xy(geo[G_X0], geo[G_Y0], 1.0 / geo[G_DX], int(geo[G_NCOLS]), int(geo[G_NROWS]), x, y)
 
 
-@njit(cache=True, error_model="numpy")
-def _grow_visits(nodes, speeds):
-    """Copies of the visit buffers with twice the capacity."""
-    n2 = np.empty(2 * nodes.size, dtype=np.int64)
-    v2 = np.empty(2 * nodes.size)
-    for k in range(nodes.size):
-        n2[k] = nodes[k]
-        v2[k] = speeds[k]
-    return n2, v2
-
-
 @njit(cache=True, inline="always", error_model="numpy")
 def visit(nodes, speeds, count, last, node, speed):
     """Record that a point is at ``node`` with ``speed``; returns ``(count, last)``.
@@ -69,32 +58,50 @@ def segment_samples(inv_dx, xa, ya, xb, yb):
 
 
 @njit(cache=True, error_model="numpy")
-def visit_room(nodes, speeds, count, extra):
-    """The visit buffers, grown (doubled) until ``count + extra`` entries fit (rare path)."""
-    while count + extra > nodes.size:
-        nodes, speeds = _grow_visits(nodes, speeds)
-    return nodes, speeds
+def _sift_down(nodes, speeds, root, end):
+    """Restore the max-heap order of ``nodes[:end]`` (speeds move with their nodes) below ``root``."""
+    while True:
+        child = 2 * root + 1
+        if child >= end:
+            return
+        if child + 1 < end and nodes[child + 1] > nodes[child]:
+            child += 1
+        if nodes[root] >= nodes[child]:
+            return
+        nodes[root], nodes[child] = nodes[child], nodes[root]
+        speeds[root], speeds[child] = speeds[child], speeds[root]
+        root = child
+
+
+@njit(cache=True, error_model="numpy")
+def sort_visits(nodes, speeds, count):
+    """Sort the first ``count`` visits by node, in place (heap sort: O(n log n), small to compile)."""
+    for root in range(count // 2 - 1, -1, -1):
+        _sift_down(nodes, speeds, root, count)
+    for end in range(count - 1, 0, -1):
+        nodes[0], nodes[end] = nodes[end], nodes[0]
+        speeds[0], speeds[end] = speeds[end], speeds[0]
+        _sift_down(nodes, speeds, 0, end)
 
 
 @njit(cache=True, error_model="numpy")
 def compact_visits(nodes, speeds, count):
-    """Reduce ``count`` visits to distinct nodes (ascending) with their largest speed; returns the count."""
+    """Reduce ``count`` visits to distinct nodes (ascending) with their largest speed; returns the count.
+
+    The order of equal nodes after sorting does not matter: the largest speed is kept.
+    """
     if count == 0:
         return 0
-    order = np.argsort(nodes[:count])
-    n_sorted = nodes[:count][order]
-    v_sorted = speeds[:count][order]
+    sort_visits(nodes, speeds, count)
     k = 0
-    nodes[0] = n_sorted[0]
-    speeds[0] = v_sorted[0]
     for j in range(1, count):
-        if n_sorted[j] == nodes[k]:
-            if v_sorted[j] > speeds[k]:
-                speeds[k] = v_sorted[j]
+        if nodes[j] == nodes[k]:
+            if speeds[j] > speeds[k]:
+                speeds[k] = speeds[j]
         else:
             k += 1
-            nodes[k] = n_sorted[j]
-            speeds[k] = v_sorted[j]
+            nodes[k] = nodes[j]
+            speeds[k] = speeds[j]
     return k + 1
 
 

@@ -88,7 +88,8 @@ def test_lift_off_over_a_convex_crest(tmp_path):
     n, dx = 41, 5.0
     x = np.arange(n) * dx
     # a 0.3 slope that bends over a convex edge (f_xx = -0.1 1/m beyond x = 100 m): at ~18 m/s the
-    # constraint force (g + f_xx u^2)/W turns negative and the mass leaves the ground
+    # constraint force (g + f_xx u^2)/W turns negative and the mass leaves the ground; on a DEM the path
+    # ends once the free flight is a quarter cell above the surface (docs/pointmass.md, "Lift-off")
     z = np.tile(300.0 - 0.3 * x - 0.05 * np.clip(x - 100.0, 0.0, None) ** 2, (11, 1))
     r = run(scene(_dem(write_dem(tmp_path / "crest.tif", z, dx)), _effects(0.1),
                   start={"x_m": 10.0, "y_m": 25.0, "mass_kg": 1e5}))
@@ -100,8 +101,9 @@ def test_lift_off_over_a_convex_crest(tmp_path):
     w_norm = math.sqrt(1.0 + float(s.zx) ** 2)
     u_end = rec[-1, L.R_V] / w_norm
     normal = (G + float(s.zxx) * u_end ** 2) / w_norm                   # N/M = (g + Q) / W
-    assert abs(normal) < 1e-6 * G                                       # located where N crosses zero
-    assert u == pytest.approx(u_end, rel=1e-2)
+    assert normal < -0.5 * G                                            # the ground has fallen away
+    assert 100.0 < xe <= 100.0 + 3 * dx                                 # within three cells of the edge
+    assert u == pytest.approx(u_end, rel=2e-2)                          # the last step is a short one
 
 
 def test_lift_off_can_be_followed_on_the_surface(tmp_path):

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 import pytest
-from stab_helpers import G, VALLEY, pm_effects, pm_run, pm_scene, write_dem
+from stab_helpers import VALLEY, G, pm_effects, pm_run, pm_scene, write_dem
 
 from runout.pointmass import layout as L
 
@@ -163,7 +163,8 @@ def test_a_path_into_nodata_ends_at_the_hole_edge(tmp_path):
 
 def test_lift_off_over_a_convex_break(tmp_path):
     """A 0.3 slope bending over a convex edge (f_xx = -0.1 1/m): at ~18 m/s the normal force (g + Q)/W
-    reaches zero; the path ends with lift_off located there (|N/M| < 1e-6 g), finite."""
+    turns negative; on a DEM the path ends with lift_off once the free flight is a quarter cell above the
+    surface (within three cells of the edge, N/M < 0 there), finite."""
     n, dx = 41, 5.0
     x = np.arange(n) * dx
     z = np.tile(300.0 - 0.3 * x - 0.05 * np.clip(x - 100.0, 0.0, None) ** 2, (11, 1))
@@ -177,5 +178,5 @@ def test_lift_off_over_a_convex_break(tmp_path):
     normal = (G + float(sample.zxx) * u ** 2) / w
     print("lift-off:", s["end_reason"], "x", rec[-1, L.R_X], "speed", rec[-1, L.R_V], "N/M", normal)
     assert s["end_reason"] == "lift_off" and finite_records(r)
-    assert abs(normal) < 1e-6 * G
+    assert normal < 0.0 and 100.0 < rec[-1, L.R_X] <= 100.0 + 3 * dx
     assert energy_excess(r) <= 1e-9 and s["final_mass_kg"] == 1e5
