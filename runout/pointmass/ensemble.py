@@ -17,7 +17,12 @@ import numpy as np
 
 from runout.errors import InputError
 from runout.pointmass import layout as L
+from runout.pointmass.effects import EFFECTS
+from runout.pointmass.inputs import build_start
 from runout.pointmass.model import MemberResults, PointMassModel
+from runout.pointmass.simulation import model_from_scene
+from runout.scene.load import validate
+from runout.scene.terrain import build_terrain
 
 
 @dataclass
@@ -61,11 +66,6 @@ def build_members(base, variants, *, what: str = "ensemble", terrain=None) -> Me
     (shape, origin, spacing); otherwise one kernel cannot run them. With ``terrain`` given, every
     member runs on it (the scenes' [terrain] is not used and must not vary).
     """
-    from runout.pointmass.effects import EFFECTS
-    from runout.pointmass.inputs import build_start
-    from runout.pointmass.simulation import model_from_scene
-    from runout.scene.terrain import build_terrain
-
     given = terrain is not None
     terrain, model = model_from_scene(base, terrain)
     base_effects = tuple(base.effects)
@@ -133,9 +133,6 @@ def _worker_model(scene_json: str, source: str) -> PointMassModel:
     key = (scene_json, source)
     model = _MODELS.get(key)
     if model is None:
-        from runout.pointmass.simulation import model_from_scene
-        from runout.scene.load import validate
-
         scene = validate(json.loads(scene_json), source=source)
         model = model_from_scene(scene)[1]
         if len(_MODELS) > 8:

@@ -36,6 +36,7 @@ from runout.pointmass.layout import (
     N_CTR,
     N_DT,
     N_OUT,
+    N_PARAMS,
     N_PEND,
     N_RECORD,
     N_TMAX,
@@ -90,6 +91,22 @@ from runout.pointmass.layout import (
 )
 from runout.pointmass.point import MAIN_PLAIN, MAIN_STORED, SUB_POINT, integrate_point
 from runout.pointmass.rasterize import compact_visits
+
+#: columns of the surface parameter rows the kernel reads (rows are padded with zeros to this width)
+FP_SIZE = 12
+assert N_PARAMS == 25, "params_tuple lists the N_PARAMS columns of the member parameter row"
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def params_tuple(r):
+    """The member parameter row as a tuple of its ``N_PARAMS`` values."""
+    return (r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], r[9], r[10], r[11], r[12], r[13], r[14], r[15], r[16], r[17], r[18], r[19], r[20], r[21], r[22], r[23], r[24])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def surface_tuple(r):
+    """A surface parameter row (padded to :data:`FP_SIZE`) as a tuple."""
+    return (r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], r[9], r[10], r[11])
 
 
 @njit(cache=True, error_model="numpy")
@@ -172,8 +189,11 @@ def integrate_member(i, m, inputs, outputs, vis_cap):
     """
     tcode, fp2, tb, prm2, start2, num, geo = inputs
     rec, vis_node, vis_v, out = outputs
-    prm = prm2[m]
-    inp = ((tcode, fp2[m], tb), prm, num, geo)
+    # the parameter rows as tuples: an array passed down the (not inlined) calls of the step costs two
+    # reference-count updates per call and argument (measured: ~40 % of a valley step)
+    prm = params_tuple(prm2[m])
+    fp = surface_tuple(fp2[m])
+    inp = ((tcode, fp, tb), prm, num, geo)
     record = num[N_RECORD] != 0.0 and m == 0
     spreading = prm[P_SP_DEPTH] > 0.0
     cap_vis = 1024
@@ -224,11 +244,12 @@ def cache_is_warm(driver) -> bool:
     if path is None:
         return False
     module = Path(driver.py_func.__code__.co_filename)
-    index = sorted(Path(path).glob(f"{module.stem}.{driver.py_func.__qualname__}-*.nbi"))
+    line = driver.py_func.__code__.co_firstlineno          # numba names the index after it
+    index = list(Path(path).glob(f"{module.stem}.{driver.py_func.__qualname__}-{line}.*nbi"))
     if not index:
         return False
     newest_source = max(f.stat().st_mtime for f in module.parent.glob("*.py"))
-    return index[-1].stat().st_mtime >= newest_source
+    return index[0].stat().st_mtime >= newest_source
 
 
 def announce_compile(driver) -> None:

@@ -20,7 +20,7 @@ from dem_terrains.sampler import aligned_empty
 from runout.errors import InputError
 from runout.pointmass import layout as L
 from runout.pointmass.effects import EFFECTS, default_row
-from runout.pointmass.kernel import announce_compile, run_parallel, run_serial
+from runout.pointmass.kernel import FP_SIZE, announce_compile, run_parallel, run_serial
 from runout.pointmass.protocol import SLOT_NAMES
 from runout.pointmass.surfaces import (
     TERRAIN_KERNELS,
@@ -270,9 +270,10 @@ class PointMassModel:
                         dtype=np.float64, order="C")
         fp2 = np.array(np.broadcast_to(self.fparams, (n, self.fparams.size)) if fparams is None else fparams,
                        dtype=np.float64, order="C")
-        if prm2.shape != (n, L.N_PARAMS) or fp2.shape[0] != n:
+        if prm2.shape != (n, L.N_PARAMS) or fp2.shape[0] != n or fp2.shape[1] > FP_SIZE:
             raise InputError(f"point-mass model: parameter arrays of shapes {prm2.shape}, {fp2.shape} do not "
-                             f"match {n} members")
+                             f"match {n} members (at most {FP_SIZE} surface parameters)")
+        fp2 = np.pad(fp2, ((0, 0), (0, FP_SIZE - fp2.shape[1])))
         num = self.numerics.array(record)
         num[L.N_LIFT_HEIGHT] = self.lift_height_m
         driver = run_parallel if (parallel if parallel is not None else n >= PARALLEL_MIN_MEMBERS) else run_serial

@@ -11,12 +11,12 @@ from runout.pointmass import layout as L
 from runout.pointmass.effects import EFFECTS
 from runout.pointmass.inputs import Start, build_start
 from runout.pointmass.model import MemberResults, Numerics, PointMassModel
+from runout.pointmass.spreading import envelope_from_paths
+from runout.scene.terrain import build_terrain
 
 
 def model_from_scene(scene, terrain=None) -> tuple[object, PointMassModel]:
     """The terrain of ``scene`` (built unless given) and the model of its effects and numerics."""
-    from runout.scene.terrain import build_terrain
-
     if terrain is None:
         terrain = build_terrain(scene.terrain)
     effects = EFFECTS.build(scene.effects)
@@ -73,8 +73,6 @@ class PathRun:
 
     def envelope(self) -> np.ndarray:
         """Envelope bins (rows: left max, right min offset, m) of the sub-points around the main path."""
-        from runout.pointmass.spreading import envelope_from_paths
-
         main = self.point_records(0)
         mp = main[:, [L.R_X, L.R_Y, L.R_SH]]
         bin_m = float(self.model.effects["spreading"].params.interval_m) if "spreading" in self.model.effects \
