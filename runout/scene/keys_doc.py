@@ -16,6 +16,8 @@ from pathlib import Path
 from typing import Any, Iterator
 
 from runout.errors import InputError
+from runout.io.atomic import atomic_path
+from runout.models import available_models, get_model
 from runout.scene.schema import Array, Context, Number, OneOf, Section, Spec, String, Table
 
 #: where the reference lives in the repository, and the command that writes it
@@ -170,8 +172,6 @@ def model_section(model) -> str:
 
 def render(models: tuple[str, ...] | None = None) -> str:
     """The whole reference (or the sections of ``models``) as Markdown text."""
-    from runout.models import available_models, get_model
-
     names = available_models() if models is None else tuple(models)
     sections = [model_section(get_model(name, "runout scenes keys")) for name in names]
     return "\n".join([_HEADER, *sections]).rstrip("\n") + "\n"
@@ -179,8 +179,6 @@ def render(models: tuple[str, ...] | None = None) -> str:
 
 def write(path: str | Path) -> Path:
     """Write the reference of every model to ``path`` (atomically)."""
-    from runout.io.atomic import atomic_path
-
     path = Path(path)
     text = render()
     with atomic_path(path) as tmp:

@@ -33,6 +33,7 @@ def run(args) -> int:
 
 
 def _keys(args) -> int:
+    # lazy: a command imports what it needs when it runs (start-up speed; thread settings before numpy)
     from runout.scene import keys_doc
 
     if args.write:
