@@ -10,7 +10,6 @@ Regenerate with ``runout scenes keys --write docs/scene-keys.md``.
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Iterator
@@ -185,9 +184,3 @@ def write(path: str | Path) -> Path:
         tmp.write_text(text, encoding="utf-8")
     return path
 
-
-if __name__ == "__main__":  # pragma: no cover - convenience: python -m runout.scene.keys_doc [PATH]
-    if len(sys.argv) > 1:
-        write(sys.argv[1])
-    else:
-        sys.stdout.write(render())
