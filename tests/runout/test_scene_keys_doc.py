@@ -100,3 +100,9 @@ def test_cli_prints_one_model_and_writes_the_reference(tmp_path, capsys):
     target = tmp_path / "keys.md"
     assert main(["scenes", "keys", "--write", str(target)]) == 0
     assert target.read_text(encoding="utf-8") == keys_doc.render()
+
+
+def test_cli_names_the_known_models_for_an_unknown_one(capsys):
+    assert main(["scenes", "keys", "nope"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "'nope'" in err and "'pointmass'" in err
