@@ -11,6 +11,11 @@ cases (for ``xllcenter`` it subtracts half a cell), so no special handling is ne
 this behaviour. The values are read as float64 (``AAIGRID_DATATYPE=Float64``) so that decimals in the file
 are not rounded to float32.
 
+Coordinates must be metres: a raster in a geographic CRS (degrees, e.g. EPSG:4326) is refused with a
+hint to reproject it. A raster without a CRS takes the one of a ``.prj`` file beside it (same stem), as
+GIS programs do for ASCII grids; :func:`dem_terrains.release.rasterize_polygons` also gives a terrain
+without CRS the ``.prj`` CRS of its release polygons.
+
 Non-square pixels are resampled to square cells when ``resample_to_m`` is given (bilinear,
 ``rasterio.warp.reproject``); otherwise they are an error, as are rotated or sheared transforms.
 """
@@ -33,6 +38,7 @@ from dem_terrains.errors import InputError
 from dem_terrains.raster import grid_from_raster, lower_left_node_xy, raster_to_nodes
 from dem_terrains.sampler import BicubicSampler
 from dem_terrains.terrain import ELEVATION, Terrain
+from dem_terrains.vector import check_metric_crs, sidecar_crs
 
 #: Relative tolerance on |a| == |e| for square pixels.
 SQUARE_RTOL = 1e-9
@@ -64,12 +70,16 @@ def read_dem(path: str | os.PathLike, *, resample_to_m: float | None = None) -> 
     Raises
     ------
     InputError
-        Missing or unreadable file, rotated/sheared or not north-up transform, non-square pixels without
+        Missing or unreadable file, a geographic CRS (degrees), rotated/sheared or not north-up
+        transform, non-square pixels without
         ``resample_to_m``, fewer than 2 x 2 pixels, or no valid pixel.
     """
     path = Path(path)
     cell = None if resample_to_m is None else as_positive("read_dem", "resample_to_m", resample_to_m)
     data, transform, crs, nodata = _read_band(path)
+    if crs is None:
+        crs = sidecar_crs(path)
+    check_metric_crs(crs, f"DEM {path}")
     _check_north_up(path, transform)
     missing = ~np.isfinite(data)
     if nodata is not None and np.isfinite(nodata):
@@ -88,6 +98,24 @@ def read_dem(path: str | os.PathLike, *, resample_to_m: float | None = None) -> 
     if missing.all():
         raise InputError(f"DEM {path}: every pixel is nodata (nodata={nodata!r})")
     return _terrain_from_raster(data, missing, transform, crs, name=path.stem, source=source)
+
+
+def raster_shape(path: str | os.PathLike) -> tuple[int, int, tuple[float, float]]:
+    """``(rows, cols, (xres, yres))`` of a raster from its header (the pixels are not read).
+
+    Raises
+    ------
+    InputError
+        Missing or unreadable file.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"DEM file {path} does not exist or is not a file")
+    try:
+        with rasterio.open(path) as src:
+            return src.height, src.width, (abs(src.transform.a), abs(src.transform.e))
+    except RasterioError as exc:
+        raise InputError(f"DEM file {path} cannot be read as a raster: {exc}") from None
 
 
 def _read_band(path: Path) -> tuple[np.ndarray, Affine, CRS | None, float | None]:

@@ -41,6 +41,8 @@ def configure(parser) -> None:
     parser.add_argument("--write-scene", default=None, metavar="FILE",
                         help="write the (built) scene as TOML to FILE and stop")
     parser.add_argument("--out", default=None, help="output directory (default: the scene's output.directory)")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="clear an output folder that holds another scene's run (default: refuse)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a scene value, e.g. --set effects.friction.mu=0.3 (TOML value)")
 
@@ -158,11 +160,12 @@ def run(args) -> int:
         write_text(args.write_scene, scene.to_toml())
         print(f"scene written to {args.write_scene}")
         return 0
-    summary, out_dir = run_scene(scene, out_dir=args.out, progress=False)
+    summary, out_dir = run_scene(scene, out_dir=args.out, progress=False, overwrite=args.overwrite)
     comp = summary["comparison"]
     for note in comp.get("notes", []):
         print(note)
-    lines = [("members", summary["members"]), ("footprint width (m)", f"{summary['footprint_width_m']:.1f}")]
+    lines = [("members", summary["members"]), left_grid_line(summary),
+             ("footprint width (m)", f"{summary['footprint_width_m']:.1f}")]
     cal = comp.get("calibration")
     if cal:
         src = cal.get("source", {})
@@ -193,3 +196,11 @@ def run(args) -> int:
     for key, value in lines:
         print(f"{key:>30}: {value}")
     return 0
+
+
+def left_grid_line(summary: dict) -> tuple[str, str]:
+    """How many members ended at the grid edge (their runout is cut by the DEM, not found)."""
+    reasons = summary.get("member_end_reasons", {})
+    left = int(reasons.get("left_grid", 0))
+    note = " (their runout is cut at the grid edge: extend the DEM)" if left else ""
+    return "members that left the grid", f"{left} of {summary['members']}{note}"
