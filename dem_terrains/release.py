@@ -37,7 +37,6 @@ from dem_terrains.surface import STATUS_OK
 from dem_terrains.vector import crs_match, read_polygons
 
 RELEASE_DEPTH = "snow__release_depth"
-ERODIBLE_DEPTH = "snow__erodible_depth"
 
 
 # -- writing fields -----------------------------------------------------------------------------------

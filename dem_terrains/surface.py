@@ -131,7 +131,3 @@ class SurfaceEvaluator:
         """Hessian ``(z_xx, z_xy, z_yy)`` (1/m) at ``(x, y)``; NaN where the status is not 0."""
         s = self.evaluate(x, y)
         return s.zxx, s.zxy, s.zyy
-
-    def contains(self, x, y) -> np.ndarray:
-        """Boolean array: True where ``(x, y)`` is inside the bounds (status != 1)."""
-        return self.evaluate(x, y).status != STATUS_OUTSIDE

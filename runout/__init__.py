@@ -4,7 +4,7 @@ The point-mass Python API is available lazily from the top level (``import runou
 numpy is imported until one of these names is used): :func:`load_dem`, :func:`load_release`,
 :func:`pointmass_scene`, :func:`run_path`, :func:`run_ensemble` (see :mod:`runout.pointmass.api`).
 """
-from runout.version import __version__
+from runout.version import __version__ as __version__
 
 _POINTMASS_API = ("load_dem", "load_release", "pointmass_scene", "run_path", "run_ensemble")
 

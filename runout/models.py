@@ -53,11 +53,20 @@ class RunOptions:
         Continue from the newest checkpoint in ``out_dir``.
     progress : bool
         Show a progress bar (only honoured on a terminal).
+    max_steps : int or None
+        Stop after this many time steps of this invocation: the products written so far are flushed,
+        checkpoints are written as scheduled, and the run returns where it stopped (``mps``:
+        ``{"interrupted_after_steps": n, "t_s": t}``, ``granular``: ``{"interrupted_at_step": step}``)
+        instead of its summary: a partial run, e.g. to test resuming it. Models without time steps
+        ignore it. ``None``: run to the end.
+    extra : dict
+        Options of one model that the others do not have (``hazard``: ``members``, the ensemble size).
     """
 
     out_dir: Path
     resume: bool = False
     progress: bool = True
+    max_steps: int | None = None
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -95,10 +104,6 @@ def get_model(name: str, source: str = "<scene>") -> ModelSpec:
                              + ", ".join(repr(m) for m in modules))
         importlib.import_module(module)
     return _MODELS[name]
-
-
-def available_models() -> tuple[str, ...]:
-    return tuple(model_modules())
 
 
 def model_output_dir(options_out: str | Path | None, scene_out: str) -> Path:

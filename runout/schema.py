@@ -306,11 +306,6 @@ class Section(Mapping):
     def __repr__(self) -> str:
         return f"Section({self._path or '<root>'}: {self.to_dict()!r})"
 
-    @property
-    def key_path(self) -> str:
-        """Dotted key path of this table in the scene."""
-        return self._path
-
     def to_dict(self) -> dict[str, Any]:
         """Plain nested dict (tuples become lists, ``None`` values dropped) for echoing and hashing."""
         return {k: _plain(v) for k, v in self._values.items() if v is not None}

@@ -78,5 +78,5 @@ SCHEMA = scene_schema("terrain", EFFECTS, {
     "release": release_spec(optional=True),
 })
 
-MODEL = register_model(ModelSpec(name="terrain", doc=__doc__.splitlines()[0], schema=SCHEMA,
-                                 effects=EFFECTS, run=run))
+register_model(ModelSpec(name="terrain", doc=__doc__.splitlines()[0], schema=SCHEMA,
+                         effects=EFFECTS, run=run))

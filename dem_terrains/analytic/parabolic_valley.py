@@ -104,13 +104,3 @@ class ParabolicValley(AnalyticSurface):
                     length_m=length + runout, width_m=width, spacing_m=dx,
                     formula=[z_out + length * tan_a, tan_a, b, ymin + 0.5 * width, xmin + length],
                     settings=settings)
-
-    @property
-    def valley_line_y_m(self) -> float:
-        """y of the valley line (thalweg), ``ymin + W/2``."""
-        return float(self.fparams[P0 + 3])
-
-    @property
-    def outlet_x_m(self) -> float:
-        """x of the outlet (end of the slope, start of the run-out), ``xmin + L``."""
-        return float(self.fparams[P0 + 4])

@@ -10,7 +10,6 @@ the ghost velocities of the viscous terms need.
 
 from __future__ import annotations
 
-import itertools
 
 import numpy as np
 
@@ -123,7 +122,3 @@ def rotation_to_slope(dim: int, slope_deg: float, g: float) -> np.ndarray:
     vec[0] = g * np.sin(th)
     vec[-1] = -g * np.cos(th)
     return vec
-
-
-def all_faces(dim: int):
-    return list(itertools.product(range(dim), (0, 1)))

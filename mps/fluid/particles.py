@@ -15,8 +15,6 @@ FLUID = 0
 WALL = 1
 DUMMY = 2
 
-#: names of the particle kinds, by code
-KIND_NAMES = {FLUID: "fluid", WALL: "wall", DUMMY: "dummy"}
 
 _FIELDS = {
     # name: (per-dimension?, dtype)

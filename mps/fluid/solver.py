@@ -18,9 +18,10 @@ from numba import njit, prange
 
 from dem_terrains.errors import SimulationError
 from mps.core.neighbors import NeighborList
+from mps.core.stages import Stage, StageRunner
 from mps.fluid.config import SolverConfig
 from mps.fluid.particles import FLUID, ParticleArrays
-from mps.fluid.stages import CourantStage, MoveStage, NeighborStage, Stage, StageRunner
+from mps.fluid.stages import ORDER, CourantStage, MoveStage, NeighborStage
 
 
 @njit(cache=True, parallel=True)
@@ -82,7 +83,7 @@ class Simulation:
 
         self.config = config
         self.particles = particles
-        self.runner = StageRunner(list(stages) + [MoveStage(), NeighborStage(), CourantStage()])
+        self.runner = StageRunner(list(stages) + [MoveStage(), NeighborStage(), CourantStage()], ORDER)
         self.viscosity = float(viscosity)
         self.slip_on = slip is not None
         self.beta_s = float(slip) if slip is not None else 0.0
@@ -254,13 +255,13 @@ class Simulation:
             last = attempt == MAX_STEP_RETRIES
             self.step_stats = {"pressure_iterations": 0, "viscosity_iterations": 0, "collisions": 0,
                                "surface_particles": 0}
-            self.runner.run(self, dt, 0, move)
+            self.runner.run(self, dt, stop=move)
             vmax = self.max_speed()
             if vmax * dt <= limit or last:
-                self.runner.run(self, dt, move, courant)
+                self.runner.run(self, dt, first=move, stop=courant)
                 vmax = self.max_speed()
                 if vmax * dt <= limit or last:
-                    self.runner.run(self, dt, courant)
+                    self.runner.run(self, dt, first=courant)
                     return dt
             self._restore_step(saved)
             dt = c.courant * c.l0 / vmax if np.isfinite(vmax) else 0.01 * dt
@@ -338,8 +339,6 @@ class Simulation:
         self.step_count = int(state["step_count"])
         self.dt = float(state["dt"])
         self.totals = {k: int(v) for k, v in dict(state["totals"]).items()}
-        for k, v in dict(state.get("calls", {})).items():
-            if k in self.runner.calls:
-                self.runner.calls[k] = int(v)
+        self.runner.set_calls(dict(state.get("calls", {})))
         self.runner.reset()
         self.update_neighbors(force=True)

@@ -1,4 +1,5 @@
-"""Ordered stages of the semi-implicit MPS step, and the runner that times and counts them.
+"""The stages of the semi-implicit MPS step, in the order :data:`ORDER` (run by
+:class:`mps.core.stages.StageRunner`, which times and counts them).
 
 The order follows the algorithm (MPS-Basic's ``stepForward``; physics.md §4.4)::
 
@@ -14,10 +15,9 @@ runner's counters prove it.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
+from mps.core.stages import Stage
 from mps.fluid import collision as collision_kernels
 from mps.fluid import operators as ops
 from mps.fluid import pressure as ppe
@@ -27,67 +27,6 @@ from mps.fluid.linalg import SPDSolver
 
 ORDER = ("rheology", "gravity", "pressure_predictor", "viscosity", "move", "neighbors", "collision",
          "number_density", "free_surface", "pressure", "correction", "courant")
-
-
-class Stage:
-    """A named piece of the step: ``run(sim, dt)``."""
-
-    name = "stage"
-
-    def run(self, sim, dt: float) -> None:  # pragma: no cover - abstract
-        raise NotImplementedError
-
-    def reset(self) -> None:
-        """Forget anything carried between steps that is not state (called at checkpoint steps)."""
-
-
-class StageRunner:
-    """Runs stages in :data:`ORDER` and keeps per-stage call counts and wall times."""
-
-    def __init__(self, stages: list[Stage]):
-        unknown = [s.name for s in stages if s.name not in ORDER]
-        if unknown:
-            raise ValueError(f"unknown stages {unknown}")
-        self.stages = sorted(stages, key=lambda s: ORDER.index(s.name))
-        names = [s.name for s in self.stages]
-        if len(set(names)) != len(names):
-            raise ValueError(f"duplicate stages in {names}")
-        self.calls = {s.name: 0 for s in self.stages}
-        self.seconds = {s.name: 0.0 for s in self.stages}
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        return tuple(s.name for s in self.stages)
-
-    def get(self, name: str) -> Stage | None:
-        for s in self.stages:
-            if s.name == name:
-                return s
-        return None
-
-    def index(self, name: str) -> int:
-        """Position of the first stage that runs at or after ``name`` in :data:`ORDER`."""
-        rank = ORDER.index(name)
-        for k, s in enumerate(self.stages):
-            if ORDER.index(s.name) >= rank:
-                return k
-        return len(self.stages)
-
-    def run(self, sim, dt: float, first: int = 0, stop: int | None = None) -> None:
-        """Run the stages ``first:stop`` (all by default) in order."""
-        for stage in self.stages[first:stop]:
-            start = time.perf_counter()
-            stage.run(sim, dt)
-            self.seconds[stage.name] += time.perf_counter() - start
-            self.calls[stage.name] += 1
-
-    def reset(self) -> None:
-        for stage in self.stages:
-            stage.reset()
-
-    def shares(self) -> dict[str, float]:
-        total = sum(self.seconds.values()) or 1.0
-        return {k: v / total for k, v in self.seconds.items()}
 
 
 # --- always present -----------------------------------------------------------------------------
@@ -190,7 +129,6 @@ class ViscosityStage(Stage):
         self.mode = mode
         self.solver = solver
         self.last_mode = None
-        self.last_iterations = 0
 
     def implicit_needed(self, sim, dt) -> bool:
         if self.mode != "auto":
@@ -211,7 +149,7 @@ class ViscosityStage(Stage):
             visc.explicit_viscosity(p.x, p.u, *args, sim.nlist.indptr, sim.nlist.indices, c.consts.re_lap,
                                     coef, dt, c.per, c.box, nf, out)
             p.u[:nf] = out
-            self.last_mode, self.last_iterations = "explicit", 0
+            self.last_mode = "explicit"
             sim.u_star[:] = out
             return
         rowptr, cols, vals, rhs = visc.assemble_implicit(p.x, p.u, *args, sim.nlist.indptr, sim.nlist.indices,
@@ -219,7 +157,7 @@ class ViscosityStage(Stage):
         sol = np.ascontiguousarray(p.u[:nf]).reshape(-1).copy()
         stats = self.solver.solve(rowptr, cols, vals, rhs, sol)
         p.u[:nf] = sol.reshape(nf, c.dim)
-        self.last_mode, self.last_iterations = "implicit", stats.iterations
+        self.last_mode = "implicit"
         sim.step_stats["viscosity_iterations"] = stats.iterations
         sim.u_star[:] = p.u[:nf]
 
@@ -296,7 +234,6 @@ class PressureStage(Stage):
         self.clamp = bool(clamp)
         self.solver = solver
         self.omega = float(viscous_coupling)
-        self.last_weight = 0.0
 
     def reset(self):
         self.solver.reset()
@@ -318,7 +255,6 @@ class PressureStage(Stage):
             ppe.clamp_pressure(sol, surface, nu)
         sim.p_proj[:nu] = sol
         weight = sim.coupling_weight(dt) if self.omega > 0.0 else 0.0
-        self.last_weight = weight
         if weight == 0.0:
             p.p_visc[:nu] = 0.0  # inertial flow: the projection alone carries the pressure
         else:

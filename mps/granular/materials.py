@@ -134,10 +134,6 @@ class Material:
     diameter_spread: float = 0.0
 
     @property
-    def max_diameter_m(self) -> float:
-        return self.diameter_m * (1.0 + self.diameter_spread)
-
-    @property
     def min_diameter_m(self) -> float:
         return self.diameter_m * (1.0 - self.diameter_spread)
 

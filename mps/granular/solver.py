@@ -20,20 +20,19 @@ from __future__ import annotations
 import numpy as np
 
 from dem_terrains.errors import SimulationError
+from mps.core.stages import FunctionStage, StageRunner
 from mps.granular import integrate
 from mps.granular.contact_list import ContactList
 from mps.granular.particles import ParticleArrays
 from mps.granular.specialised import LAWS, contact_kernel
-from mps.granular.stages import Stage, StageRunner
 from mps.granular.terrain_contact import terrain_contacts
 from mps.granular.walls import WallSet
 
 ENERGY_NAMES = ("kinetic_translational_J", "kinetic_rotational_J", "potential_J", "elastic_J",
                 "dissipated_damping_J", "dissipated_sliding_J", "dissipated_rolling_J", "dissipated_twisting_J")
 
-#: effect name -> law slot it fills
-EFFECT_SLOTS = {"contact": "normal", "sliding_friction": "tangential", "rolling_resistance": "rolling",
-                "twisting_resistance": "twisting"}
+#: the slot of the body force (the law slots are the keys of :data:`mps.granular.specialised.LAWS`)
+BODY_FORCE = "body_force"
 
 
 class TerrainWall:
@@ -56,8 +55,9 @@ class GranularSolver:
     laws : dict
         Law name per slot: ``{"normal": "linear"|"hertz", "tangential": "none"|"coulomb",
         "rolling": "none"|"jiang", "twisting": "none"|"spring"}``; ``None`` means no contacts at all.
-    effects : sequence of str
-        Names of the present effects (for the stage counters).
+    effects : mapping of str to str
+        Slot (a law slot of :data:`~mps.granular.specialised.LAWS` or :data:`BODY_FORCE`) -> name of the
+        scene effect that fills it, for the stage counters (``effect_calls``).
     dimension : int
     dt : float
         Time step (s).
@@ -74,7 +74,7 @@ class GranularSolver:
         self.walls = walls
         self.table = table
         self.laws = dict(laws) if laws is not None else None
-        self.effects = tuple(effects)
+        self.effects = dict(effects)
         self.dimension = int(dimension)
         self.dt = float(dt)
         self.gravity = np.zeros(3) if gravity is None else np.asarray(gravity, dtype=np.float64).copy()
@@ -100,19 +100,20 @@ class GranularSolver:
         self.runner = StageRunner(self._stages(gravity is not None))
 
     # -- composition -------------------------------------------------------------------------------
-    def _stages(self, with_gravity: bool) -> list[Stage]:
-        stages = [Stage("kick_drift", self._kick_drift)]
+    def _stages(self, with_gravity: bool) -> list[FunctionStage]:
+        stages = [FunctionStage("kick_drift", self._kick_drift)]
         if self.laws is not None:
-            served = tuple(e for e in EFFECT_SLOTS if e in self.effects)
-            stages.append(Stage("neighbours", self._neighbours))
-            stages.append(Stage("contacts", lambda: self._contacts(self.dt), served))
+            served = tuple(self.effects[slot] for slot in LAWS if slot in self.effects)
+            stages.append(FunctionStage("neighbours", self._neighbours))
+            stages.append(FunctionStage("contacts", lambda: self._contacts(self.dt), served))
             if self.terrain is not None:
-                stages.append(Stage("terrain", lambda: self._terrain(self.dt), served))
+                stages.append(FunctionStage("terrain", lambda: self._terrain(self.dt), served))
         else:
-            stages.append(Stage("clear", lambda: integrate.clear(self.p.force, self.p.torque)))
+            stages.append(FunctionStage("clear", lambda: integrate.clear(self.p.force, self.p.torque)))
         if with_gravity:
-            stages.append(Stage("gravity", self._gravity, ("gravity",)))
-        stages.append(Stage("kick", self._kick))
+            body = (self.effects[BODY_FORCE],) if BODY_FORCE in self.effects else ()
+            stages.append(FunctionStage("gravity", self._gravity, body))
+        stages.append(FunctionStage("kick", self._kick))
         return stages
 
     @property
@@ -192,7 +193,7 @@ class GranularSolver:
     def step(self, count: int = 1) -> None:
         """Advance ``count`` steps; a non-finite state at the end stops the run (:func:`check_finite`)."""
         for _ in range(count):
-            self.runner.step()
+            self.runner.run()
         self.check_finite()
 
     def check_finite(self) -> None:
@@ -233,7 +234,7 @@ class GranularSolver:
         if self.terrain is not None:
             for k, arr in zip(("ht", "hr", "hq", "hs"), self._terrain_state):
                 out[f"t_{k}"] = arr
-        out["s_stage_calls"] = np.array([s.calls for s in self.runner.stages], dtype=np.int64)
+        out["s_stage_calls"] = np.array([self.runner.calls[s.name] for s in self.runner.stages], dtype=np.int64)
         return out
 
     def restore(self, state: dict) -> None:
@@ -245,5 +246,4 @@ class GranularSolver:
             self.contacts.restore({k: v for k, v in state.items() if k.startswith("cl_")})
         if self.terrain is not None:
             self._terrain_state = [np.array(state[f"t_{k}"]) for k in ("ht", "hr", "hq", "hs")]
-        for s, calls in zip(self.runner.stages, np.asarray(state["s_stage_calls"])):
-            s.calls = int(calls)
+        self.runner.set_calls(dict(zip(self.runner.names, np.asarray(state["s_stage_calls"]).tolist())))

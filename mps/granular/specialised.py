@@ -10,15 +10,21 @@ specialisation on disk (a kernel that takes functions as arguments is compiled a
 and inlining the row straight into a parallel loop miscompiles in numba 0.6x); an absent effect is bound
 to its no-op law, which the compiler removes: its cost is nothing.
 
-The key of :data:`CONTACT_KERNELS` is ``(normal, tangential, rolling, twisting)`` law names.
+The triples are generated from one template for every law combination of :data:`COMBINATIONS` (the
+template is compiled with this file's name, into this module's namespace, so numba's on-disk cache
+finds each of them by its name: measured, a second process loads every generated kernel from the
+cache). The key of :data:`CONTACT_KERNELS` is ``(normal, tangential, rolling, twisting)`` law names;
+adding a law is adding it to :data:`LAWS` and its combinations to :data:`COMBINATIONS`.
 """
 
 from __future__ import annotations
 
-from numba import njit, prange
+# the names the template binds (njit, prange, COLOURS, contact_row and the laws) are used by the generated
+# source, which ruff cannot see
+from numba import njit, prange  # noqa: F401
 
-from mps.granular.blocks import COLOURS
-from mps.granular.contact import contact_row
+from mps.granular.blocks import COLOURS  # noqa: F401
+from mps.granular.contact import contact_row  # noqa: F401
 from mps.granular.laws import (
     normal_hertz,
     normal_linear,
@@ -30,200 +36,52 @@ from mps.granular.laws import (
     twisting_spring,
 )
 
-
+_TEMPLATE = """
 @njit(cache=True, error_model="numpy")
-def _block_linear_none_none_none(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
+def _block_{name}(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
     for r in range(bptr[b], bptr[b + 1]):
-        contact_row(brows[r], particles, pairs, walls, energy, pp, dt,
-                    normal_linear, tangential_none, rolling_none, twisting_none)
+        contact_row(brows[r], particles, pairs, walls, energy, pp, dt, {laws})
 
 
 @njit(cache=True, parallel=True)
-def _colour_linear_none_none_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt):
+def _colour_{name}(colour, bptr, brows, particles, pairs, walls, energy, pp, dt):
     for m in prange((bptr.shape[0] - 1 - colour + COLOURS - 1) // COLOURS):
-        _block_linear_none_none_none(colour + COLOURS * m, bptr, brows, particles, pairs, walls, energy, pp, dt)
+        _block_{name}(colour + COLOURS * m, bptr, brows, particles, pairs, walls, energy, pp, dt)
 
 
 @njit(cache=True)
-def linear_none_none_none(bptr, brows, particles, pairs, walls, energy, pp, dt):
+def {name}(bptr, brows, particles, pairs, walls, energy, pp, dt):
     for colour in range(COLOURS):
-        _colour_linear_none_none_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt)
+        _colour_{name}(colour, bptr, brows, particles, pairs, walls, energy, pp, dt)
+"""
 
-@njit(cache=True, error_model="numpy")
-def _block_linear_coulomb_none_none(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for r in range(bptr[b], bptr[b + 1]):
-        contact_row(brows[r], particles, pairs, walls, energy, pp, dt,
-                    normal_linear, tangential_coulomb, rolling_none, twisting_none)
+#: the slots of a contact, in the order of the arguments of :func:`mps.granular.contact.contact_row`
+SLOTS = ("normal", "tangential", "rolling", "twisting")
 
-
-@njit(cache=True, parallel=True)
-def _colour_linear_coulomb_none_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for m in prange((bptr.shape[0] - 1 - colour + COLOURS - 1) // COLOURS):
-        _block_linear_coulomb_none_none(colour + COLOURS * m, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-
-@njit(cache=True)
-def linear_coulomb_none_none(bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for colour in range(COLOURS):
-        _colour_linear_coulomb_none_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-@njit(cache=True, error_model="numpy")
-def _block_linear_coulomb_jiang_none(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for r in range(bptr[b], bptr[b + 1]):
-        contact_row(brows[r], particles, pairs, walls, energy, pp, dt,
-                    normal_linear, tangential_coulomb, rolling_jiang, twisting_none)
+#: the law combinations that have a compiled contact stage (rolling and twisting need sliding friction)
+COMBINATIONS = (
+    ("linear", "none", "none", "none"),
+    ("linear", "coulomb", "none", "none"),
+    ("linear", "coulomb", "jiang", "none"),
+    ("linear", "coulomb", "none", "spring"),
+    ("linear", "coulomb", "jiang", "spring"),
+    ("hertz", "none", "none", "none"),
+    ("hertz", "coulomb", "none", "none"),
+    ("hertz", "coulomb", "jiang", "none"),
+    ("hertz", "coulomb", "none", "spring"),
+    ("hertz", "coulomb", "jiang", "spring"),
+)
 
 
-@njit(cache=True, parallel=True)
-def _colour_linear_coulomb_jiang_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for m in prange((bptr.shape[0] - 1 - colour + COLOURS - 1) // COLOURS):
-        _block_linear_coulomb_jiang_none(colour + COLOURS * m, bptr, brows, particles, pairs, walls, energy, pp, dt)
+def _define(laws: tuple[str, ...]):
+    """Compile the triple of ``laws`` from the template into this module; return its top kernel."""
+    name = "_".join(laws)
+    source = _TEMPLATE.format(name=name, laws=", ".join(f"{slot}_{law}" for slot, law in zip(SLOTS, laws)))
+    exec(compile(source, __file__, "exec"), globals())
+    return globals()[name]
 
 
-@njit(cache=True)
-def linear_coulomb_jiang_none(bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for colour in range(COLOURS):
-        _colour_linear_coulomb_jiang_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-@njit(cache=True, error_model="numpy")
-def _block_linear_coulomb_none_spring(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for r in range(bptr[b], bptr[b + 1]):
-        contact_row(brows[r], particles, pairs, walls, energy, pp, dt,
-                    normal_linear, tangential_coulomb, rolling_none, twisting_spring)
-
-
-@njit(cache=True, parallel=True)
-def _colour_linear_coulomb_none_spring(colour, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for m in prange((bptr.shape[0] - 1 - colour + COLOURS - 1) // COLOURS):
-        _block_linear_coulomb_none_spring(colour + COLOURS * m, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-
-@njit(cache=True)
-def linear_coulomb_none_spring(bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for colour in range(COLOURS):
-        _colour_linear_coulomb_none_spring(colour, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-@njit(cache=True, error_model="numpy")
-def _block_linear_coulomb_jiang_spring(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for r in range(bptr[b], bptr[b + 1]):
-        contact_row(brows[r], particles, pairs, walls, energy, pp, dt,
-                    normal_linear, tangential_coulomb, rolling_jiang, twisting_spring)
-
-
-@njit(cache=True, parallel=True)
-def _colour_linear_coulomb_jiang_spring(colour, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for m in prange((bptr.shape[0] - 1 - colour + COLOURS - 1) // COLOURS):
-        _block_linear_coulomb_jiang_spring(colour + COLOURS * m, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-
-@njit(cache=True)
-def linear_coulomb_jiang_spring(bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for colour in range(COLOURS):
-        _colour_linear_coulomb_jiang_spring(colour, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-@njit(cache=True, error_model="numpy")
-def _block_hertz_none_none_none(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for r in range(bptr[b], bptr[b + 1]):
-        contact_row(brows[r], particles, pairs, walls, energy, pp, dt,
-                    normal_hertz, tangential_none, rolling_none, twisting_none)
-
-
-@njit(cache=True, parallel=True)
-def _colour_hertz_none_none_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for m in prange((bptr.shape[0] - 1 - colour + COLOURS - 1) // COLOURS):
-        _block_hertz_none_none_none(colour + COLOURS * m, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-
-@njit(cache=True)
-def hertz_none_none_none(bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for colour in range(COLOURS):
-        _colour_hertz_none_none_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-@njit(cache=True, error_model="numpy")
-def _block_hertz_coulomb_none_none(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for r in range(bptr[b], bptr[b + 1]):
-        contact_row(brows[r], particles, pairs, walls, energy, pp, dt,
-                    normal_hertz, tangential_coulomb, rolling_none, twisting_none)
-
-
-@njit(cache=True, parallel=True)
-def _colour_hertz_coulomb_none_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for m in prange((bptr.shape[0] - 1 - colour + COLOURS - 1) // COLOURS):
-        _block_hertz_coulomb_none_none(colour + COLOURS * m, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-
-@njit(cache=True)
-def hertz_coulomb_none_none(bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for colour in range(COLOURS):
-        _colour_hertz_coulomb_none_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-@njit(cache=True, error_model="numpy")
-def _block_hertz_coulomb_jiang_none(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for r in range(bptr[b], bptr[b + 1]):
-        contact_row(brows[r], particles, pairs, walls, energy, pp, dt,
-                    normal_hertz, tangential_coulomb, rolling_jiang, twisting_none)
-
-
-@njit(cache=True, parallel=True)
-def _colour_hertz_coulomb_jiang_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for m in prange((bptr.shape[0] - 1 - colour + COLOURS - 1) // COLOURS):
-        _block_hertz_coulomb_jiang_none(colour + COLOURS * m, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-
-@njit(cache=True)
-def hertz_coulomb_jiang_none(bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for colour in range(COLOURS):
-        _colour_hertz_coulomb_jiang_none(colour, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-@njit(cache=True, error_model="numpy")
-def _block_hertz_coulomb_none_spring(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for r in range(bptr[b], bptr[b + 1]):
-        contact_row(brows[r], particles, pairs, walls, energy, pp, dt,
-                    normal_hertz, tangential_coulomb, rolling_none, twisting_spring)
-
-
-@njit(cache=True, parallel=True)
-def _colour_hertz_coulomb_none_spring(colour, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for m in prange((bptr.shape[0] - 1 - colour + COLOURS - 1) // COLOURS):
-        _block_hertz_coulomb_none_spring(colour + COLOURS * m, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-
-@njit(cache=True)
-def hertz_coulomb_none_spring(bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for colour in range(COLOURS):
-        _colour_hertz_coulomb_none_spring(colour, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-@njit(cache=True, error_model="numpy")
-def _block_hertz_coulomb_jiang_spring(b, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for r in range(bptr[b], bptr[b + 1]):
-        contact_row(brows[r], particles, pairs, walls, energy, pp, dt,
-                    normal_hertz, tangential_coulomb, rolling_jiang, twisting_spring)
-
-
-@njit(cache=True, parallel=True)
-def _colour_hertz_coulomb_jiang_spring(colour, bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for m in prange((bptr.shape[0] - 1 - colour + COLOURS - 1) // COLOURS):
-        _block_hertz_coulomb_jiang_spring(colour + COLOURS * m, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-
-@njit(cache=True)
-def hertz_coulomb_jiang_spring(bptr, brows, particles, pairs, walls, energy, pp, dt):
-    for colour in range(COLOURS):
-        _colour_hertz_coulomb_jiang_spring(colour, bptr, brows, particles, pairs, walls, energy, pp, dt)
-
-
-CONTACT_KERNELS = {
-    ('linear', 'none', 'none', 'none'): linear_none_none_none,
-    ('linear', 'coulomb', 'none', 'none'): linear_coulomb_none_none,
-    ('linear', 'coulomb', 'jiang', 'none'): linear_coulomb_jiang_none,
-    ('linear', 'coulomb', 'none', 'spring'): linear_coulomb_none_spring,
-    ('linear', 'coulomb', 'jiang', 'spring'): linear_coulomb_jiang_spring,
-    ('hertz', 'none', 'none', 'none'): hertz_none_none_none,
-    ('hertz', 'coulomb', 'none', 'none'): hertz_coulomb_none_none,
-    ('hertz', 'coulomb', 'jiang', 'none'): hertz_coulomb_jiang_none,
-    ('hertz', 'coulomb', 'none', 'spring'): hertz_coulomb_none_spring,
-    ('hertz', 'coulomb', 'jiang', 'spring'): hertz_coulomb_jiang_spring,
-}
+CONTACT_KERNELS = {laws: _define(laws) for laws in COMBINATIONS}
 
 #: law name -> numba function, per slot (used by the terrain stage, which takes laws as arguments)
 LAWS = {

@@ -80,17 +80,6 @@ def plane(point, normal, material="wall", name="") -> Wall:
     return rectangle(point, normal, trial, np.inf, np.inf, material, name)
 
 
-def segment(p0, p1, normal_side, material="wall", name="") -> Wall:
-    """A 2-D segment from ``p0`` to ``p1`` (x-y plane); ``normal_side`` picks the side of the normal."""
-    p0 = np.array([p0[0], p0[1], 0.0])
-    p1 = np.array([p1[0], p1[1], 0.0])
-    u = _unit(p1 - p0)
-    normal = np.array([-u[1], u[0], 0.0])
-    if np.dot(normal, np.array([normal_side[0], normal_side[1], 0.0])) < 0:
-        normal = -normal
-    return Wall(0.5 * (p0 + p1), normal, u, 0.5 * float(np.linalg.norm(p1 - p0)), 0.0, material, name)
-
-
 def to_slice(wall: Wall) -> Wall | None:
     """The 2-D slice (x, z -> x, y) of a 3-D wall whose normal has no y component, else None."""
     if abs(wall.normal[1]) > 1e-12:
@@ -128,11 +117,3 @@ class WallSet:
     def materials(self, table) -> np.ndarray:
         """Material index of every wall in ``table`` (a :class:`~mps.granular.materials.PairTable`)."""
         return np.array([table.index(w.material) for w in self.walls] or [0], dtype=np.int64)
-
-    def transformed(self, rotation: np.ndarray, offset: np.ndarray) -> "WallSet":
-        """Walls in another frame: ``x' = R x + offset``."""
-        out = []
-        for w in self.walls:
-            out.append(Wall(rotation @ w.center + offset, rotation @ w.normal, rotation @ w.u, w.half_u,
-                            w.half_w, w.material, w.name))
-        return WallSet(out)

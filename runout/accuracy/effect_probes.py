@@ -258,7 +258,3 @@ def granular_counts(scene) -> dict:
 
 def scene_for(model: str, effects: tuple[str, ...], **kw):
     return {"pointmass": pointmass_scene, "mps": mps_scene, "granular": granular_scene}[model](effects, **kw)
-
-
-def counts_for(model: str, scene) -> dict:
-    return {"pointmass": pointmass_counts, "mps": mps_counts, "granular": granular_counts}[model](scene)

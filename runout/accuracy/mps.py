@@ -30,7 +30,7 @@ import numpy as np
 from mps.fluid import analytic
 from runout.accuracy.ladder import Ladder, Rung
 from runout.adapters.mps.build import build_simulation
-from runout.adapters.mps.run import film_reference
+from runout.adapters.mps.references import film_reference
 from runout.scene.load import load_scene, validate
 
 FILM_H = 0.02

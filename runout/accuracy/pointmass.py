@@ -45,8 +45,6 @@ from runout.scene.terrain import analytic_surface_classes
 
 G = 9.81
 START = {"x_m": 10.0, "y_m": 100.0, "mass_kg": 1e5}
-#: the effect set of the closed-form ladders: one kernel (also the one tests/pointmass compiles)
-CLOSED_FORM_EFFECTS = ("friction", "viscous_drag", "turbulent_drag", "entrainment")
 #: the effect set of the DEM-spacing ladder (friction + drag through the bicubic sampler)
 DEM_EFFECTS = {"friction": {"mu": 0.3}, "turbulent_drag": {"c_per_unit_mass_per_m": 0.002}}
 BOWL = {"kind": "bowl", "radius_m": 300.0, "length_m": 800.0, "width_m": 800.0, "centre_x_m": 400.0,

@@ -32,5 +32,5 @@ def run(scene, options: RunOptions) -> dict:
     return run_compare(scene, options.out_dir, progress=options.progress)
 
 
-MODEL = register_model(ModelSpec(name="compare", doc=__doc__.splitlines()[0], schema=SCHEMA, effects=EFFECTS,
-                                 run=run))
+register_model(ModelSpec(name="compare", doc=__doc__.splitlines()[0], schema=SCHEMA, effects=EFFECTS,
+                         run=run))

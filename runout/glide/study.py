@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -322,7 +322,3 @@ def sensitivity(setup: GlideSetup, mu_values, *, beta_factors=(0.5, 2.0), spacin
         studies.append(run_study(setup, mu_values, label=label, beta_factor=factor, l0_m=l0, progress=cb,
                                  runs_dir=runs_dir, resume=resume))
     return studies
-
-
-def with_overrides(setup: GlideSetup, **changes) -> GlideSetup:
-    return replace(setup, **changes)

@@ -24,7 +24,8 @@ def scene_schema(model: str, effects: EffectRegistry, sections: Mapping[str, Spe
     model : str
         Value the ``model`` key must have.
     effects : EffectRegistry
-        The model's effects; ``[effects.NAME]`` tables are validated against it.
+        The model's effects; ``[effects.NAME]`` tables are validated against it, and the scene checks
+        of the listed effects run on the whole scene (:meth:`EffectRegistry.check_scene`).
     sections : mapping
         The model's other top-level entries (``terrain``, ``release``, ``numerics``, ``output``...).
     """
@@ -36,7 +37,7 @@ def scene_schema(model: str, effects: EffectRegistry, sections: Mapping[str, Spe
     fields.update(sections)
     fields["effects"] = effects.table_spec()
     fields.setdefault("output", OUTPUT)
-    return Table(fields, f"scene of the {model} model")
+    return Table(fields, f"scene of the {model} model", checks=(effects.check_scene,))
 
 
 def _seed() -> Spec:

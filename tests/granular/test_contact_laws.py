@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from granular_helpers import friction_effects, granular_scene
+from granular_factory import friction_effects, granular_scene
 from scipy.integrate import solve_ivp
 
 from mps.granular import materials as M

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from granular_helpers import friction_effects, granular_scene
+from granular_factory import friction_effects, granular_scene
 
 from runout.adapters.granular.simulation import Simulation
 

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 import pytest
-from granular_helpers import friction_effects, granular_scene
+from granular_factory import friction_effects, granular_scene
 
 from runout.adapters.granular.simulation import Simulation
 

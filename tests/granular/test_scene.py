@@ -146,7 +146,7 @@ def test_products(tmp_path, dimension):
 def test_checkpoint_resume_equals_uninterrupted_run(tmp_path):
     scene = validate(small_box(2))
     full = run(scene, RunOptions(out_dir=tmp_path / "full", progress=False))
-    part = run(scene, RunOptions(out_dir=tmp_path / "cut", progress=False, extra={"stop_after_steps": 250}))
+    part = run(scene, RunOptions(out_dir=tmp_path / "cut", progress=False, max_steps=250))
     assert part == {"interrupted_at_step": 250}
     assert (tmp_path / "cut" / "checkpoints").is_dir()
     resumed = run(scene, RunOptions(out_dir=tmp_path / "cut", resume=True, progress=False))
@@ -166,7 +166,7 @@ def test_checkpoint_resume_equals_uninterrupted_run(tmp_path):
 
 def test_resume_refuses_another_scene(tmp_path):
     scene = validate(small_box(2))
-    run(scene, RunOptions(out_dir=tmp_path, progress=False, extra={"stop_after_steps": 150}))
+    run(scene, RunOptions(out_dir=tmp_path, progress=False, max_steps=150))
     other = validate(small_box(2, **{"effects.sliding_friction.mu": 0.7}))
     with pytest.raises(InputError, match="checkpoint was written by scene"):
         run(other, RunOptions(out_dir=tmp_path, resume=True, progress=False))

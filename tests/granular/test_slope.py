@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from granular_helpers import friction_effects, granular_scene
+from granular_factory import friction_effects, granular_scene
 
 from mps.granular.measure import repose_angle
 from runout.adapters.granular.simulation import Simulation

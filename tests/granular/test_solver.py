@@ -5,7 +5,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 import pytest
-from granular_helpers import friction_effects, granular_scene
+from granular_factory import friction_effects, granular_scene
 from numba import njit
 
 from mps.granular import laws as L
@@ -129,7 +129,7 @@ def test_rigid_rotation_of_a_pair_gives_no_tangential_or_rolling_response():
 
 
 def _solver_from(sim, particles):
-    return GranularSolver(particles, sim.setup.walls, sim.table, sim.solver.laws, sim.effect_names,
+    return GranularSolver(particles, sim.setup.walls, sim.table, sim.solver.laws, sim.effect_slots,
                           dimension=sim.dimension, dt=sim.dt, gravity=sim.solver.gravity, skin=0.3e-3)
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from granular_helpers import friction_effects, granular_scene
+from granular_factory import friction_effects, granular_scene
 
 from mps.granular import materials as M
 from mps.granular.timestep import choose_time_step

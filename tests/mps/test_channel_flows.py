@@ -11,7 +11,7 @@ Gap L = 20 l0, nu = 1e-3 m^2/s. Two checks per case, with the L-infinity error o
 
 import numpy as np
 import pytest
-from mps_scenes import scene_dict
+from mps_factory import scene_dict
 
 from mps.fluid import analytic
 from runout.adapters.mps.build import build_simulation

@@ -6,10 +6,10 @@ steady profiles of the discrete laws (:func:`mps.fluid.analytic.film_velocity`).
 
 import numpy as np
 import pytest
-from mps_scenes import scene_dict
+from mps_factory import scene_dict
 
 from runout.adapters.mps.build import build_simulation
-from runout.adapters.mps.run import film_reference
+from runout.adapters.mps.references import film_reference
 from runout.scene.load import load_scene, validate
 
 H, L0 = 0.02, 1e-3

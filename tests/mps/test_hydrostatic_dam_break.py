@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from mps_scenes import scene_dict
+from mps_factory import scene_dict
 
 from mps.fluid import analytic
 from runout.adapters.mps.build import build_simulation

@@ -4,7 +4,7 @@ import json
 
 import numpy as np
 import pytest
-from mps_scenes import scene_dict
+from mps_factory import scene_dict
 
 from mps.fluid import stages
 from runout.adapters.mps.build import build_simulation
@@ -95,7 +95,7 @@ def _resume_case(tmp_path, name, overrides, stop_after):
     full, interrupted = tmp_path / "full", tmp_path / "interrupted"
     run_scene(scene, out_dir=full, progress=False)
     partial = scene.spec.run(scene, RunOptions(out_dir=interrupted, resume=False, progress=False,
-                                               extra={"stop_after_steps": stop_after}))
+                                               max_steps=stop_after))
     assert partial["interrupted_after_steps"] == stop_after
     summary, _ = run_scene(scene, out_dir=interrupted, resume=True, progress=False)
     return full, interrupted, summary

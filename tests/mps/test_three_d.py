@@ -1,11 +1,11 @@
 """The same solver in 3-D: an unyielded film with slip on the periodic incline and the glide box."""
 
 import numpy as np
-from mps_scenes import scene_dict
+from mps_factory import scene_dict
 
 from mps.fluid.measure import tracer_displacements
 from runout.adapters.mps.build import build_simulation
-from runout.adapters.mps.run import film_reference
+from runout.adapters.mps.references import film_reference
 from runout.scene.load import load_scene, validate
 
 

@@ -9,7 +9,7 @@ from mps.fluid.config import SolverConfig
 from mps.fluid.geometry import fluid_block
 from mps.fluid.solver import Simulation
 from mps.fluid.weights import LatticeConstants
-from runout.adapters.mps.effects import BuildContext, build_stages, effects_from_dict
+from runout.adapters.mps.effects import BuildContext, build_stages, effects_from_dict, filled_slots
 
 N = 16
 L0 = 1e-3
@@ -39,7 +39,8 @@ def periodic_block(mode: str, diffusion_number: float, rng, limit: float = 10.0)
     cfg = SolverConfig(dim=2, l0=L0, density=1000.0, periodic=(True, True), box_lo=(0.0, 0.0),
                        box_length=(N * L0, N * L0), dt_max=dt, viscosity_mode=mode, diffusion_number=limit,
                        viscosity_tol=1e-12)
-    stages = build_stages(effects_from_dict({"viscosity": {}}), BuildContext(cfg, np.zeros(2), True))
+    effects = effects_from_dict({"viscosity": {}})
+    stages = build_stages(effects, BuildContext(cfg, np.zeros(2), filled_slots(effects)))
     sim = Simulation(fluid_block([0, 0], [N * L0, N * L0], L0), cfg, stages, viscosity=1.0)
     sim.particles.u[:] = 1e-9 * rng.standard_normal(sim.particles.u.shape)
     return sim

@@ -30,7 +30,7 @@ def make_registry(name):
     return reg, Friction, Drag
 
 
-REG, FRICTION, DRAG = make_registry("test-model")
+REG, FRICTION, _ = make_registry("test-model")
 
 
 def test_only_listed_effects_are_built_in_registry_order():

@@ -65,15 +65,6 @@ def pm_run(scene):
 
 
 # -- MPS ----------------------------------------------------------------------------------------------
-def mps_scene(case: dict, *, effects: dict, numerics: dict, fluid: dict | None = None, **extra):
-    """A validated MPS scene (no products)."""
-    data = {"model": "mps", "case": case, "effects": effects, "numerics": numerics,
-            "fluid": fluid or {"density_kg_per_m3": 1000.0},
-            "output": {"figures": False, "frames": False, "snapshots": 0}}
-    data.update(extra)
-    return validate(data)
-
-
 def fluid_energy(sim) -> float:
     """Kinetic plus potential energy of the fluid, :math:`\\sum m(|u|^2/2 - g\\cdot x)` (J; per m in 2-D)."""
     nf = sim.n_fluid

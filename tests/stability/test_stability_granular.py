@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 import pytest
+from granular_factory import granular_scene
 from scipy.spatial import cKDTree
 
 from mps.granular import materials as M
@@ -26,7 +27,6 @@ from mps.granular.walls import WallSet
 from runout.adapters.granular.effects import law_names
 from runout.adapters.granular.simulation import Simulation
 from runout.errors import InputError, SimulationError
-from runout.scene.load import validate
 
 G = 9.81
 GRAIN = {"diameter_m": 1e-3, "density_kg_per_m3": 1000.0, "diameter_spread": 0.1}
@@ -44,8 +44,9 @@ def effects(*, tc=1e-3, stiffness=None, e=0.5, mu=0.5, beta=0.5, zeta=1.0, mu_r=
 
 
 def scene(case: dict, effect_tables: dict, grain: dict = GRAIN, **numerics):
-    return validate({"model": "granular", "seed": 2024, "case": dict(case), "materials": {"g": dict(grain)},
-                     "effects": effect_tables, "numerics": {"dimension": 2, **numerics}})
+    """The 2-D scenes of these tests (seed 2024, one grain material ``g``)."""
+    return granular_scene(case, effect_tables, dimension=2, materials={"g": dict(grain)}, numerics=numerics,
+                          seed=2024)
 
 
 def finite(solver) -> bool:
@@ -332,7 +333,7 @@ def test_free_cloud_conserves_momentum_and_angular_momentum(tc, beta):
     w[:, 2] = rng.normal(0.0, 1000.0, n)
     particles = ParticleArrays.create(setup.positions, setup.radius, setup.material, [GRAIN["density_kg_per_m3"]],
                                       2, v, w)
-    solver = GranularSolver(particles, WallSet(), sim.table, law_names(sim.effects), sim.effect_names,
+    solver = GranularSolver(particles, WallSet(), sim.table, law_names(sim.effects), sim.effect_slots,
                             dimension=2, dt=sim.dt, gravity=None, skin=0.3e-3)
     solver.initialize()
     p = solver.p

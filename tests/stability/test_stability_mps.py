@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from stab_helpers import StepLog, mps_scene, volume_strain, write_dem
+from mps_factory import mps_scene
+from stab_helpers import StepLog, volume_strain, write_dem
 
 from mps.fluid.analytic import film_velocity
 from mps.fluid.measure import tracer_displacements

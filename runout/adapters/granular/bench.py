@@ -25,15 +25,12 @@ TARGET_PARTICLE_STEPS_PER_S = 5e6
 
 def _timed_steps(sim, steps: int) -> tuple[float, dict]:
     """Run ``steps`` steps stage by stage; wall time and seconds per stage."""
-    per_stage = {s.name: 0.0 for s in sim.solver.runner.stages}
+    runner = sim.solver.runner
+    before = dict(runner.seconds)
     start = time.perf_counter()
     for _ in range(steps):
-        for stage in sim.solver.runner.stages:
-            t0 = time.perf_counter()
-            stage.run()
-            stage.calls += 1
-            per_stage[stage.name] += time.perf_counter() - t0
-    return time.perf_counter() - start, per_stage
+        runner.run()
+    return time.perf_counter() - start, {k: runner.seconds[k] - before[k] for k in runner.seconds}
 
 
 def dense_flow_speed(steps: int, settle_s: float = 0.02) -> dict:

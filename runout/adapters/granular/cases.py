@@ -88,15 +88,20 @@ def _vec(values, dimension: int) -> np.ndarray:
     return v.copy() if dimension == 3 else np.array([v[0], v[2], 0.0])
 
 
-def build_case(scene, table: M.PairTable, rng: np.random.Generator) -> Setup:
-    """The :class:`Setup` of ``scene.case``."""
+def build_case(scene, table: M.PairTable, rng: np.random.Generator, *, gravity: float = 0.0,
+               normal_law: str | None = None) -> Setup:
+    """The :class:`Setup` of ``scene.case``.
+
+    ``gravity`` (m/s^2) and ``normal_law`` (None: no contacts) come from the scene's effects; a particle
+    resting on a floor starts at its equilibrium overlap under them.
+    """
     kind = scene.case.kind
     dimension = scene.numerics.dimension
     mats = {m.name: m for m in table.materials}
     if kind in ("surface_avalanche", "rolling_check"):
         return slope_box(scene.case, mats, table, dimension, rng)
     if kind == "single_particle":
-        return single_particle(scene, mats, table, dimension)
+        return single_particle(scene, mats, table, dimension, gravity, normal_law)
     if kind == "particle_pair":
         return particle_pair(scene.case, mats, table, dimension)
     if kind == "repose":
@@ -218,7 +223,7 @@ def equilibrium_overlap(table: M.PairTable, a: int, mass: float, radius: float, 
     return weight / (p[M.KN_CONST] + p[M.KN_PER_MASS] * mass)
 
 
-def single_particle(scene, mats, table, dimension: int) -> Setup:
+def single_particle(scene, mats, table, dimension: int, g: float, law: str | None) -> Setup:
     """One particle on an optional floor (slope-frame coordinates, floor at z = 0)."""
     case = scene.case
     m = mats[case.material]
@@ -226,11 +231,9 @@ def single_particle(scene, mats, table, dimension: int) -> Setup:
     radius = 0.5 * m.diameter_m
     mass = float(M.particle_mass(m.density_kg_per_m3, radius, dimension))
     theta = math.radians(case.slope_deg)
-    g = scene.effects["gravity"].acceleration_m_per_s2 if "gravity" in scene.effects else 0.0
     if case.height_m is not None:
         height = case.height_m
-    elif case.floor and "contact" in scene.effects:
-        law = scene.effects["contact"].law
+    elif case.floor and law is not None:
         height = radius - equilibrium_overlap(table, a, mass, radius, mass * g * math.cos(theta), law)
     else:
         height = radius

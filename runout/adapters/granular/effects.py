@@ -1,18 +1,40 @@
-"""The effects of the granular model: each one a law slot (or a body force) and its pair constants.
+"""The effects of the granular model: each one a law slot (or the body force) and its pair constants.
 
 A scene lists ``[effects.NAME]``; :data:`EFFECTS` validates the parameters and builds only the listed
-effects. Every contact effect fills its columns of the pair table (:mod:`mps.granular.materials`) from
-its global parameters and its optional per-pair overrides ``[effects.NAME.pairs."a-b"]`` (``a`` and
-``b`` are material names or ``wall``) and names the law its slot takes.
+effects. Every effect is one class here that follows :class:`GranularEffect` and declares everything
+about itself: its name, slot, schema and requirements (registration, by :func:`effect`); its parameter
+packing (``fill``: its columns of the pair table of :mod:`mps.granular.materials`, from its global
+parameters and its optional per-pair overrides ``[effects.NAME.pairs."a-b"]``, ``a`` and ``b`` material
+names or ``wall``); what it contributes (``law``: the law its slot binds in the compiled contact kernel,
+:data:`mps.granular.specialised.LAWS`); the solver state it sets (``sets``, ``state``); and its scene
+checks (``check_scene``). Adding an effect is adding a class (and its tests); a new law also needs its
+kernel in :mod:`mps.granular.laws` and its combinations in :mod:`mps.granular.specialised`.
+
+====================  ===========  ============  ================================================
+effect                slot         law           pair constants / state
+====================  ===========  ============  ================================================
+contact               normal       linear/hertz  damping ratio; stiffness (linear) or E* (Hertz)
+sliding_friction      tangential   coulomb       mu, k_t/k_n, gamma_t/gamma_n
+rolling_resistance    rolling      jiang         beta, zeta, rolling stiffness and yield factors
+twisting_resistance   twisting     spring        mu_twist, twisting stiffness factor
+gravity               body_force   --            sets ``gravity`` (the acceleration)
+====================  ===========  ============  ================================================
 """
 
 from __future__ import annotations
 
+from typing import Any, ClassVar
+
 from mps.granular import materials as M
+from mps.granular.solver import BODY_FORCE
+from mps.granular.specialised import LAWS
 from runout.effects import EffectRegistry
 from runout.schema import MISSING, Context, Number, Section, Spec, String, Table, _show
 
 EFFECTS = EffectRegistry("granular")
+
+#: the slot of the normal contact law: without an effect there, there are no contacts at all
+NORMAL = "normal"
 
 
 class NamedTables(Spec):
@@ -79,14 +101,57 @@ def _optional(spec: Spec) -> Spec:
     return clone
 
 
-class PairEffect:
-    """Base of the contact effects: resolves a parameter for a pair (override, else global)."""
+class GranularEffect:
+    """The protocol of a granular effect (the base class of every effect here).
 
-    slot = ""
-    law = ""
+    Attributes
+    ----------
+    name, slot, doc : str
+        Scene key ``[effects.NAME]``, the slot it fills (a law slot of
+        :data:`~mps.granular.specialised.LAWS` or ``body_force``; one effect per slot) and one line for
+        the scene reference.
+    schema : Table
+    requires : tuple of str
+        Effects that must be listed too.
+    law : str or None
+        The law its slot binds (contact effects).
+    sets : tuple of str
+        The solver state it sets (keys of :meth:`state`).
+    """
+
+    name: ClassVar[str]
+    slot: ClassVar[str]
+    doc: ClassVar[str]
+    schema: ClassVar[Table]
+    requires: ClassVar[tuple[str, ...]] = ()
+    sets: ClassVar[tuple[str, ...]] = ()
+    law: str | None = None
 
     def __init__(self, params: Section):
         self.params = params
+
+    def fill(self, table: M.PairTable, dimension: int) -> None:
+        """Write its constants into the pair table (nothing by default)."""
+
+    def state(self) -> dict[str, Any]:
+        """The solver state it sets, ``{key: value}`` for the keys of :attr:`sets`."""
+        return {}
+
+    @classmethod
+    def check_scene(cls, scene: Section, ctx: Context) -> None:
+        """Checks across sections for a scene that lists this effect (one-line errors)."""
+
+
+def effect(cls: type[GranularEffect]) -> type[GranularEffect]:
+    """Register an effect class by its declarations."""
+    return EFFECTS.register(cls.name, cls.schema, cls.doc, requires=cls.requires, slot=cls.slot)(cls)
+
+
+class PairEffect(GranularEffect):
+    """Base of the contact effects: resolves a parameter for a pair (override, else global)."""
+
+    def __init__(self, params: Section):
+        super().__init__(params)
         self._pairs = {}
         for name, values in params.get("pairs", {}).items():
             a, b = split_pair(name)
@@ -101,9 +166,6 @@ class PairEffect:
     def pair_has(self, key: str, a: str, b: str) -> bool:
         override = self._pairs.get(frozenset((a, b)))
         return override is not None and override[key] is not None
-
-    def fill(self, table: M.PairTable, dimension: int) -> None:  # pragma: no cover - abstract
-        raise NotImplementedError
 
 
 # -- contact ---------------------------------------------------------------------------------------
@@ -149,15 +211,32 @@ CONTACT_SCHEMA = Table({
 }, "normal contact force", checks=(_contact_check,))
 
 
-@EFFECTS.register("contact", CONTACT_SCHEMA, "normal spring-dashpot contact between particles and with walls")
+@effect
 class Contact(PairEffect):
     r"""Normal contact: linear spring–dashpot (contact time or stiffness) or Hertz, clipped to no attraction."""
 
-    slot = "normal"
+    name, slot, schema = "contact", NORMAL, CONTACT_SCHEMA
+    doc = "normal spring-dashpot contact between particles and with walls"
 
     def __init__(self, params: Section):
         super().__init__(params)
         self.law = params.law
+
+    def stiffness_input(self, a: str, b: str) -> str:
+        """The parameter that sets the normal stiffness of the pair ``a-b`` (the Hertz modulus, or the
+        linear law's stiffness or contact time: a pair override of either wins over the global one)."""
+        if self.law == "hertz":
+            return "effective_modulus_Pa"
+        if self.pair_has("stiffness_N_per_m", a, b) or (
+                not self.pair_has("contact_time_s", a, b) and self.params.stiffness_N_per_m is not None):
+            return "stiffness_N_per_m"
+        return "contact_time_s"
+
+    def stiffness_key(self, a: str, b: str) -> tuple[str, str, float]:
+        """Scene key, parameter name and value of the input that sets the normal stiffness of ``a-b``."""
+        name = self.stiffness_input(a, b)
+        where = f"effects.{self.name}.pairs.{a}-{b}" if self.pair_has(name, a, b) else f"effects.{self.name}"
+        return f"{where}.{name}", name, float(self.value(name, a, b))
 
     def fill(self, table: M.PairTable, dimension: int) -> None:
         for a, b in table.pairs():
@@ -167,9 +246,7 @@ class Contact(PairEffect):
             if self.law == "hertz":
                 table.set(a, b, M.HERTZ_COEF, 4.0 / 3.0 * self.value("effective_modulus_Pa", na, nb))
                 continue
-            # a pair override of either stiffness input wins over the global one
-            if self.pair_has("stiffness_N_per_m", na, nb) or (
-                    not self.pair_has("contact_time_s", na, nb) and self.params.stiffness_N_per_m is not None):
+            if self.stiffness_input(na, nb) == "stiffness_N_per_m":
                 table.set(a, b, M.KN_CONST, self.value("stiffness_N_per_m", na, nb))
                 table.set(a, b, M.KN_PER_MASS, 0.0)
             else:
@@ -187,12 +264,13 @@ SLIDING_SCHEMA = Table({**_SLIDING_FIELDS, "pairs": pair_overrides(_SLIDING_FIEL
                        "tangential history spring with a Coulomb limit")
 
 
-@EFFECTS.register("sliding_friction", SLIDING_SCHEMA, "tangential history spring with a Coulomb limit",
-                  requires=("contact",))
+@effect
 class SlidingFriction(PairEffect):
     """Tangential spring :math:`F_t = -k_t\\xi - \\gamma_t v_t`, :math:`|F_t| \\le \\mu F_n`."""
 
-    slot = "tangential"
+    name, slot, schema = "sliding_friction", "tangential", SLIDING_SCHEMA
+    doc = "tangential history spring with a Coulomb limit"
+    requires = ("contact",)
     law = "coulomb"
 
     def fill(self, table: M.PairTable, dimension: int) -> None:
@@ -230,13 +308,13 @@ ROLLING_SCHEMA = Table({**_ROLLING_FIELDS, "pairs": pair_overrides(_ROLLING_FIEL
                        "rolling resistance after Jiang et al.", checks=(_rolling_check,))
 
 
-@EFFECTS.register("rolling_resistance", ROLLING_SCHEMA,
-                  "elastic-plastic rolling resistance (Jiang et al. 2005, 2015): shape parameter and critical angle",
-                  requires=("sliding_friction",))
+@effect
 class RollingResistance(PairEffect):
     """Rolling spring with stiffness, damping and yield moment from β and ζ (or μ_r)."""
 
-    slot = "rolling"
+    name, slot, schema = "rolling_resistance", "rolling", ROLLING_SCHEMA
+    doc = "elastic-plastic rolling resistance (Jiang et al. 2005, 2015): shape parameter and critical angle"
+    requires = ("sliding_friction",)
     law = "jiang"
 
     def zeta(self, a: str, b: str, dimension: int) -> float:
@@ -276,14 +354,19 @@ TWISTING_SCHEMA = Table({**_TWISTING_FIELDS, "pairs": pair_overrides(_TWISTING_F
                         "elastic-plastic twisting resistance (3-D only)")
 
 
-@EFFECTS.register("twisting_resistance", TWISTING_SCHEMA,
-                  "elastic-plastic twisting spring about the contact normal (3-D)",
-                  requires=("sliding_friction",))
+@effect
 class TwistingResistance(PairEffect):
     """Twisting spring with Coulomb-like yield."""
 
-    slot = "twisting"
+    name, slot, schema = "twisting_resistance", "twisting", TWISTING_SCHEMA
+    doc = "elastic-plastic twisting spring about the contact normal (3-D)"
+    requires = ("sliding_friction",)
     law = "spring"
+
+    @classmethod
+    def check_scene(cls, scene: Section, ctx: Context) -> None:
+        if scene.numerics.dimension == 2:
+            raise ctx.error(f"effects.{cls.name}", "twisting needs dimension = 3")
 
     def fill(self, table: M.PairTable, dimension: int) -> None:
         for a, b in table.pairs():
@@ -298,34 +381,52 @@ GRAVITY_SCHEMA = Table({
 }, "gravity; its direction comes from the case (the slope frame)")
 
 
-@EFFECTS.register("gravity", GRAVITY_SCHEMA, "gravity (direction from the case geometry)")
-class Gravity:
-    """Body force m g."""
+@effect
+class Gravity(GranularEffect):
+    """Body force m g; its direction comes from the case (the slope frame)."""
+
+    name, slot, schema = "gravity", BODY_FORCE, GRAVITY_SCHEMA
+    doc = "gravity (direction from the case geometry)"
+    sets = ("gravity",)
 
     def __init__(self, params: Section):
+        super().__init__(params)
         self.acceleration = float(params.acceleration_m_per_s2)
+
+    def state(self) -> dict[str, Any]:
+        return {"gravity": self.acceleration}
 
 
 def law_names(effects: dict) -> dict | None:
-    """Law per slot for the built effects, or None when there is no contact."""
-    if "contact" not in effects:
+    """Law per slot of :data:`~mps.granular.specialised.LAWS` for the built effects (``"none"`` where no
+    effect fills the slot), or None when nothing fills the normal slot (no contacts)."""
+    filled = {e.slot: e.law for e in effects.values() if e.slot in LAWS}
+    if NORMAL not in filled:
         return None
-    laws = {"normal": effects["contact"].law, "tangential": "none", "rolling": "none", "twisting": "none"}
-    for effect in effects.values():
-        if isinstance(effect, PairEffect) and effect.slot != "normal":
-            laws[effect.slot] = effect.law
-    return laws
+    return {slot: filled.get(slot, "none") for slot in LAWS}
 
 
 def fill_table(effects: dict, table: M.PairTable, dimension: int) -> M.PairTable:
-    for effect in effects.values():
-        if isinstance(effect, PairEffect):
-            effect.fill(table, dimension)
+    """The pair table with the constants of the built effects."""
+    for e in effects.values():
+        e.fill(table, dimension)
     return table
 
 
 def modes(effects: dict) -> tuple[str, ...]:
-    """Contact modes present besides normal (for the time step)."""
-    return tuple(m for m, e in (("tangential", "sliding_friction"), ("rolling", "rolling_resistance"),
-                                ("twisting", "twisting_resistance")) if e in effects)
+    """Contact modes present besides normal (for the time step): the filled law slots."""
+    filled = {e.slot for e in effects.values()}
+    return tuple(slot for slot in LAWS if slot != NORMAL and slot in filled)
 
+
+def effect_slots(effects: dict) -> dict[str, str]:
+    """Slot -> name of the built effect that fills it (the solver's stage counters)."""
+    return {e.slot: name for name, e in effects.items()}
+
+
+def solver_state(effects: dict) -> dict[str, Any]:
+    """The solver state the built effects set (``gravity``: the acceleration, m/s^2)."""
+    out: dict[str, Any] = {}
+    for e in effects.values():
+        out.update(e.state())
+    return out

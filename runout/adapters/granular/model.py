@@ -21,5 +21,5 @@ def run(scene, options: RunOptions) -> dict:
     return run_case(scene, options)
 
 
-MODEL = register_model(ModelSpec(name="granular", doc=__doc__.splitlines()[0], schema=SCHEMA, effects=EFFECTS,
-                                 run=run))
+register_model(ModelSpec(name="granular", doc=__doc__.splitlines()[0], schema=SCHEMA, effects=EFFECTS,
+                         run=run))

@@ -113,7 +113,8 @@ def run_variant(scene, out_dir: Path, options, *, drop_effects=(), keep_state: b
         e0 = state.get("e0")
         peak = dict(state.get("peak", peak))
     r_min = float(sim.solver.p.radius.min())
-    stop_after = options.extra.get("stop_after_steps") if options.extra else None
+    # a partial run stops after max_steps steps of this invocation (the step count is absolute)
+    stop_after = None if options.max_steps is None else sim.steps + options.max_steps
     total = sim.total_steps
     with Progress(total, f"granular {scene.case.kind}", enabled=options.progress) as bar:
         bar.update(sim.steps)
@@ -202,7 +203,7 @@ def _summary(sim: Simulation, series, peak, e0) -> dict:
         "steps_settling": sim.settle_steps,
         "steps_main": sim.main_steps,
         "neighbour_builds": s.neighbour_builds(),
-        "stage_calls": s.runner.stage_calls(),
+        "stage_calls": dict(s.runner.calls),
         "effect_calls": s.runner.effect_calls(),
         "max_speed_step_over_radius": peak["speed_ratio"],
         "energies_J": energy,

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from mps.granular.materials import WALL
-from runout.adapters.granular.effects import EFFECTS, NamedTables, split_pair
+from runout.adapters.granular.effects import EFFECTS, NORMAL, NamedTables, split_pair
 from runout.scene.common import OUTPUT, scene_schema
 from runout.scene.terrain import terrain_spec
 from runout.schema import Array, Boolean, Context, Integer, Number, OneOf, Section, String, Table
@@ -133,8 +133,6 @@ def _cross_checks(scene: Section, path: str, ctx: Context) -> None:
         if case[key] not in names:
             raise ctx.error(f"case.{key}", f"{case[key]!r}: unknown material (known: {', '.join(names)})")
     dimension = scene.numerics.dimension
-    if "twisting_resistance" in scene.effects and dimension == 2:
-        raise ctx.error("effects.twisting_resistance", "twisting needs dimension = 3")
     if case.kind == "rolling_check" and "rolling_resistance" not in scene.effects:
         raise ctx.error("effects", "case 'rolling_check' compares runs with and without "
                                    "[effects.rolling_resistance]: add it")
@@ -143,8 +141,9 @@ def _cross_checks(scene: Section, path: str, ctx: Context) -> None:
             raise ctx.error("numerics.dimension", "case 'terrain' needs dimension = 3")
         if scene.terrain is None:
             raise ctx.error("terrain", "case 'terrain' needs a [terrain] section")
-        if "contact" not in scene.effects:
-            raise ctx.error("effects", "case 'terrain' needs [effects.contact]")
+        contact = EFFECTS.slots()[NORMAL]
+        if contact not in scene.effects:
+            raise ctx.error("effects", f"case 'terrain' needs [effects.{contact}]")
     elif scene.terrain is not None:
         raise ctx.error("terrain", f"only used by case kind 'terrain', not {case.kind!r}")
     if case.kind in ("surface_avalanche", "rolling_check"):

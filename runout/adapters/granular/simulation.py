@@ -16,10 +16,8 @@ from mps.granular.particles import ParticleArrays
 from mps.granular.solver import GranularSolver, TerrainWall
 from mps.granular.timestep import MAX_IMPACT_OVERLAP, choose_time_step, impact_overlaps, stiffening_needed
 from runout.adapters.granular.cases import Setup, build_case, materials_of
-from runout.adapters.granular.effects import EFFECTS, fill_table, law_names, modes
+from runout.adapters.granular.effects import EFFECTS, NORMAL, effect_slots, fill_table, law_names, modes, solver_state
 from runout.errors import InputError
-
-FAR = 1e30
 
 
 class Simulation:
@@ -41,11 +39,14 @@ class Simulation:
         numerics = scene.numerics
         self.dimension = numerics.dimension
         self.materials = materials_of(scene)
+        self.effect_slots = effect_slots(self.effects)
+        self.solver_state = solver_state(self.effects)
         self.table = fill_table(self.effects, M.PairTable(self.materials), self.dimension)
-        rng = np.random.default_rng(scene.seed)
-        self.setup: Setup = build_case(scene, self.table, rng)
-        self.g = self.effects["gravity"].acceleration if "gravity" in self.effects else 0.0
+        self.g = self.solver_state.get("gravity", 0.0)
         laws = law_names(self.effects)
+        rng = np.random.default_rng(scene.seed)
+        self.setup: Setup = build_case(scene, self.table, rng, gravity=self.g,
+                                       normal_law=None if laws is None else laws[NORMAL])
         speed_scale = numerics.max_speed_m_per_s or self._speed_scale()
         r_min = 0.5 * min(m.min_diameter_m for m in self.materials)
         if laws is None:
@@ -68,10 +69,10 @@ class Simulation:
         self.main_steps = int(math.ceil(numerics.t_end_s / dt - 1e-9))
         settling = self.settle_steps > 0
         direction = self.setup.settle_direction if settling else self.setup.gravity_direction
-        gravity = None if "gravity" not in self.effects else self.g * np.asarray(direction, dtype=float)
+        gravity = None if "gravity" not in self.solver_state else self.g * np.asarray(direction, dtype=float)
         terrain = TerrainWall(self.setup.terrain) if self.setup.terrain is not None else None
         skin = numerics.skin_fraction * min(m.min_diameter_m for m in self.materials)
-        self.solver = GranularSolver(particles, self.setup.walls, self.table, laws, self.effect_names,
+        self.solver = GranularSolver(particles, self.setup.walls, self.table, laws, self.effect_slots,
                                      dimension=self.dimension, dt=dt, gravity=gravity, skin=skin, terrain=terrain)
         self.solver.t0 = -self.settle_steps * dt
         self.solver.initialize()
@@ -88,7 +89,7 @@ class Simulation:
         if overlaps[pair] > MAX_IMPACT_OVERLAP:
             needs = {}
             for name in (p for p, v in overlaps.items() if v > MAX_IMPACT_OVERLAP):
-                key, param, value = self._stiffness_key(law, name)
+                key, param, value = self.effects[self.effect_slots[NORMAL]].stiffness_key(*name.split("-"))
                 factor = stiffening_needed(self.table, self.dimension, law, speed_scale, self.g, name)
                 if factor > needs.get(key, (0.0,))[0]:
                     needs[key] = (factor, param, value)
@@ -103,20 +104,6 @@ class Simulation:
                 f"scale {speed_scale:.3g} m/s overlaps the pair {pair} by {overlaps[pair]:.3g} grain radii (at "
                 f"most {MAX_IMPACT_OVERLAP:g}: deeper, grains pass through walls and each other); allowed: "
                 f"{allowed}")
-
-    def _stiffness_key(self, law: str, pair: str) -> tuple[str, str, float]:
-        """Scene key, parameter name and value of the input that sets the normal stiffness of ``pair``."""
-        contact = self.effects["contact"]
-        a, b = pair.split("-")
-        if law == "hertz":
-            name = "effective_modulus_Pa"
-        elif contact.pair_has("stiffness_N_per_m", a, b) or (
-                not contact.pair_has("contact_time_s", a, b) and contact.params.stiffness_N_per_m is not None):
-            name = "stiffness_N_per_m"
-        else:
-            name = "contact_time_s"
-        key = f"effects.contact.pairs.{pair}.{name}" if contact.pair_has(name, a, b) else f"effects.contact.{name}"
-        return key, name, float(contact.value(name, a, b))
 
     def _speed_scale(self) -> float:
         """Largest initial speed (translation or rim speed of the spin) plus the free-fall speed."""
@@ -142,7 +129,7 @@ class Simulation:
     def start_main_phase(self) -> None:
         """t = 0: remove the moulds, tilt gravity, restart the dissipation, remember the positions."""
         self._remove_moulds()
-        if "gravity" in self.effects:
+        if "gravity" in self.solver_state:
             self.solver.gravity[:] = self.g * np.asarray(self.setup.gravity_direction, dtype=float)
         self.solver.recompute_forces()
         self.solver.reset_dissipation()

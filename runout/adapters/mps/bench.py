@@ -18,7 +18,7 @@ import numpy as np
 from mps.fluid import analytic
 from mps.fluid.measure import tracer_displacements
 from runout.adapters.mps.build import build_simulation
-from runout.adapters.mps.run import film_reference
+from runout.adapters.mps.references import film_reference
 from runout.scene.load import load_scene
 
 TARGET_US_PER_PARTICLE_STEP = 5.0

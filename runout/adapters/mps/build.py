@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from mps.fluid import cases
 from mps.fluid.config import SolverConfig
 from mps.fluid.solver import Simulation
 from mps.fluid.terrain_case import grid_case
-from runout.adapters.mps.effects import EFFECTS, BuildContext, build_stages
+from runout.adapters.mps.effects import EFFECTS, BuildContext, build_stages, filled_slots, solver_state
 from runout.errors import InputError
 from runout.scene.terrain import build_release, build_terrain
 from runout.schema import Section
@@ -26,7 +24,6 @@ def build_case(scene, re_max: float, search_radius: float):
     params = _case_params(case)
     try:
         if case.kind == "grid":
-
             terrain = build_terrain(scene.terrain)
             build_release(terrain, scene.release)
             return grid_case(dim, l0, re_max, terrain=terrain, **params)
@@ -78,17 +75,13 @@ def build_simulation(scene):
         raise InputError(f"{scene.source}: the case has no fluid particles at numerics.l0_m = {num.l0_m:g}")
     config = solver_config(scene, setup)
     effects = EFFECTS.build(scene.effects)
-    ctx = BuildContext(config, setup.gravity_direction, viscous="viscosity" in effects)
+    ctx = BuildContext(config, setup.gravity_direction, filled_slots(effects))
     stages = build_stages(effects, ctx)
-    if "bingham" in effects:
-        viscosity = effects["bingham"].rest_viscosity
-    else:
-        viscosity = scene.fluid.viscosity_pa_s or 0.0
-    slip = effects["wall_slip"].beta if "wall_slip" in effects else None
-    gravity = (effects["gravity"].g * np.asarray(setup.gravity_direction, dtype=float) if "gravity" in effects
-               else None)
-    sim = Simulation(setup.particles, config, stages, viscosity=viscosity, slip=slip,
-                     rebuild_every=num.checkpoint_interval_steps, gravity=gravity)
+    state = solver_state(effects, ctx)
+    # an effect may set the viscosity (a rheology: its rest value); else the Newtonian one of [fluid]
+    viscosity = state.get("viscosity", scene.fluid.viscosity_pa_s or 0.0)
+    sim = Simulation(setup.particles, config, stages, viscosity=viscosity, slip=state.get("slip"),
+                     rebuild_every=num.checkpoint_interval_steps, gravity=state.get("gravity"))
     if hasattr(setup, "attach"):
         setup.attach(sim)
     return sim, setup

@@ -19,6 +19,6 @@ def run(scene, options: RunOptions) -> dict:
 
     return run_mps(scene, options)
 
-MODEL = register_model(ModelSpec(
+register_model(ModelSpec(
     name="mps", doc="The ``mps`` model: scene schema, how a scene becomes a simulation, and its products.",
     schema=SCHEMA, effects=EFFECTS, run=run))

@@ -14,10 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from mps.core.vtk_series import VtkSeries, as_3d
-from mps.fluid import analytic
-from mps.fluid.figures import front_figure, profile_figure, snapshot
-from mps.fluid.measure import tracer_displacements
+from mps.fluid.figures import snapshot
 from runout.adapters.mps.build import build_simulation
+from runout.adapters.mps.references import case_figures, case_figures_numbers
 from runout.errors import InputError
 from runout.io.atomic import atomic_path
 from runout.io.checkpoint import Checkpointer
@@ -142,7 +141,7 @@ def run(scene, options: RunOptions) -> dict:
         products.write_walls()
         products.outputs()
     interval = num.checkpoint_interval_steps
-    stop_after = options.extra.get("stop_after_steps")
+    stop_after = options.max_steps
     steps_here = 0
     with Progress(num.t_end_s, "mps", enabled=options.progress) as bar:
         while sim.t < num.t_end_s * (1 - 1e-12):
@@ -191,79 +190,3 @@ def summarize(scene, sim, setup, products, wall_s: float) -> dict:
     }
     summary.update(case_figures_numbers(scene, sim, setup))
     return summary
-
-
-def case_figures_numbers(scene, sim, setup) -> dict:
-    """Case-specific accuracy figures against the references of :mod:`mps.fluid.analytic`."""
-    kind = scene.case.kind
-    p, nf = sim.particles, sim.n_fluid
-    x, u = p.x[:nf], p.u[:nf]
-    rho = scene.fluid.density_kg_per_m3
-    g = scene.effects.gravity.acceleration_m_per_s2 if "gravity" in scene.effects else 0.0
-    out = {}
-    if kind == "hydrostatic" and g > 0:
-        H = scene.case.water_depth_m
-        bottom = x[:, -1] < scene.numerics.l0_m
-        out["bottom_pressure_ratio"] = float(p.p[:nf][bottom].mean() / analytic.hydrostatic_pressure(
-            x[bottom, -1], H, rho, g).mean())
-    if kind == "dam_break" and g > 0:
-        a = scene.case.column_width_m
-        out["final_front_Z"] = sim.front_position() / a
-        out["final_T"] = sim.t * np.sqrt(2 * g / a)
-    if kind in ("film", "glide_box"):
-        out.update(tracer_displacements(sim))
-    if kind == "film" and g > 0 and "viscosity" in scene.effects:
-        ref = film_reference(scene, x[:, -1])
-        if ref is not None:
-            scale = float(np.max(np.abs(ref)))
-            out["film_velocity_linf_error"] = float(np.max(np.abs(u[:, 0] - ref)) / scale) if scale > 0 else None
-    if kind == "couette":
-        c = scene.case
-        nu = (scene.fluid.viscosity_pa_s or 0.0) / rho
-        ref = analytic.couette(x[:, -1], sim.t, c.gap_m, c.wall_speed_m_per_s, nu)
-        out["couette_linf_error_over_u0"] = float(np.max(np.abs(u[:, 0] - ref)) / abs(c.wall_speed_m_per_s))
-    if kind == "poiseuille" and g > 0:
-        c = scene.case
-        nu = (scene.fluid.viscosity_pa_s or 0.0) / rho
-        ref = analytic.poiseuille(x[:, -1], sim.t, c.gap_m, g, nu)
-        umax = g * c.gap_m ** 2 / (8 * nu)
-        out["poiseuille_linf_error_over_umax"] = float(np.max(np.abs(u[:, 0] - ref)) / umax)
-    return out
-
-
-def film_reference(scene, y):
-    """Steady film velocity at heights ``y`` for the scene's rheology and slip."""
-    c, eff = scene.case, scene.effects
-    beta = eff.wall_slip.beta_pa_s_per_m if "wall_slip" in eff else None
-    if beta == 0.0:
-        return None
-    common = dict(thickness=c.thickness_m, density=scene.fluid.density_kg_per_m3, slope_deg=c.slope_deg,
-                  beta_s=beta, g=eff.gravity.acceleration_m_per_s2)
-    if "bingham" in eff:
-        b = eff.bingham
-        return analytic.film_velocity(y, law=b.law, tau_y=b.yield_stress_pa, mu_p=b.plastic_viscosity_pa_s,
-                                      mu_0=b.plastic_viscosity_pa_s / b.yield_point_r, m=b.papanastasiou_m_s,
-                                      **common)
-    return analytic.film_velocity(y, law="newtonian", viscosity=scene.fluid.viscosity_pa_s, **common)
-
-
-def case_figures(scene, sim, setup, products, out_dir: Path) -> dict:
-    """Case PNGs (front history, film profile); returns their names."""
-    kind = scene.case.kind
-    names = []
-    g = scene.effects.gravity.acceleration_m_per_s2 if "gravity" in scene.effects else 0.0
-    if kind == "dam_break" and g > 0 and products.series.rows:
-        a = scene.case.column_width_m
-        rows = np.array(products.series.rows, dtype=float)
-        front_figure(out_dir / "front.png", rows[:, 0] * np.sqrt(2 * g / a), rows[:, 2] / a,
-                     {"Martin & Moyce 1952": analytic.MARTIN_MOYCE_FRONT,
-                      "Koshizuka & Oka 1996 MPS": analytic.KOSHIZUKA_OKA_MPS}, scene.name)
-        names.append("front.png")
-    if kind == "film" and g > 0 and "viscosity" in scene.effects:
-        y = sim.particles.x[:sim.n_fluid, -1]
-        yr = np.linspace(0.0, scene.case.thickness_m, 200)
-        ref = film_reference(scene, yr)
-        if ref is not None:
-            profile_figure(out_dir / "profile.png", y, sim.particles.u[:sim.n_fluid, 0], yr, ref, scene.name)
-            names.append("profile.png")
-    return {"figures": names}

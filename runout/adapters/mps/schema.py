@@ -12,7 +12,7 @@ A scene names a case (``[case] kind = ...``), the fluid, the effects and the num
 
 from __future__ import annotations
 
-from runout.adapters.mps.effects import EFFECTS
+from runout.adapters.mps.effects import EFFECTS, VISCOUS_STRESS
 from runout.scene.common import OUTPUT, scene_schema
 from runout.scene.terrain import release_spec, terrain_spec
 from runout.schema import Array, Boolean, Integer, Number, OneOf, Section, String, Table
@@ -172,27 +172,18 @@ MPS_OUTPUT = OUTPUT.extend({
 
 
 def _scene_checks(section: Section, path: str, ctx) -> None:
+    """Checks across sections that no single effect owns (those are the effects' ``check_scene``)."""
     case = section.case
-    effects = section.effects
     grid = case.kind == "grid"
     for key in ("terrain", "release"):
         if grid and section[key] is None:
             raise ctx.error(key, f"missing required table [{key}] for case kind = 'grid'")
         if not grid and section[key] is not None:
             raise ctx.error(key, f"only used with case kind = 'grid' (this case is {case.kind!r})")
-    fluid = section.fluid
-    if "bingham" in effects and fluid.viscosity_pa_s is not None:
-        raise ctx.error("fluid.viscosity_pa_s", "the Bingham law sets the viscosity; remove this key or "
-                                                "[effects.bingham]")
-    if "viscosity" in effects and "bingham" not in effects and fluid.viscosity_pa_s is None:
-        raise ctx.error("fluid.viscosity_pa_s", "missing required key ([effects.viscosity] needs the "
-                                                "Newtonian viscosity, or add [effects.bingham])")
-    if "viscosity" not in effects and fluid.viscosity_pa_s is not None:
-        raise ctx.error("fluid.viscosity_pa_s", "set, but [effects.viscosity] is absent (add it or remove "
+    reader = EFFECTS.slots()[VISCOUS_STRESS]
+    if reader not in section.effects and section.fluid.viscosity_pa_s is not None:
+        raise ctx.error("fluid.viscosity_pa_s", f"set, but [effects.{reader}] is absent (add it or remove "
                                                 "the key)")
-    if "wall_slip" in effects and case.kind in ("couette", "poiseuille"):
-        raise ctx.error("effects.wall_slip", f"case {case.kind!r} has no slip walls (the bed of film, "
-                                             "glide_box, grid and the tank cases slips)")
     num = section.numerics
     if num.re_number_density > num.re_laplacian:
         raise ctx.error("numerics.re_number_density", f"{num.re_number_density!r}: must be <= re_laplacian "

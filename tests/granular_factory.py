@@ -1,4 +1,5 @@
-"""Scene builders shared by the granular tests."""
+"""The scene factory of the granular tests (``from granular_factory import granular_scene``; tests/ is on
+the path of every test module)."""
 
 from __future__ import annotations
 

@@ -1,14 +1,15 @@
 """Compile the point-mass kernels of ``tests/accuracy`` and ``tests/effects`` in a background process.
 
 Every (terrain kernel, effect set) combination of the point-mass model is its own numba specialisation,
-7-11 s of compilation each from a cold cache; the two test folders need nine. Their conftests start this
-module as a separate process at the beginning of the session (:func:`start`), which compiles them into
-the on-disk cache on the second core while the tests of the other models run, and the point-mass tests
-wait for it (:func:`wait`) before they start, so that the two processes never write the same cache
+7-11 s of compilation each from a cold cache; the two test folders need nine. Their conftests import
+the fixtures below (``from pointmass_warm import *``): the session fixture starts this file as a
+separate process at the beginning of the session, which compiles them into the on-disk cache on the
+second core while the tests of the other models run, and the point-mass tests request
+``pointmass_kernels`` first, which waits for it, so that the two processes never write the same cache
 index at once. The results do not depend on it: without the process every kernel compiles in the test
-that first needs it.
+that first needs it. ``RUNOUT_NO_WARM=1`` switches it off.
 
-``python -m runout.accuracy.warm`` compiles them by running tiny versions of the scenes.
+``python tests/pointmass_warm.py`` compiles them by running tiny versions of the scenes.
 """
 
 from __future__ import annotations
@@ -19,11 +20,16 @@ import sys
 import tempfile
 from pathlib import Path
 
+import pytest
+
 from runout.accuracy import effect_probes as P
 from runout.accuracy import pointmass as A
 from runout.pointmass.simulation import run_path
 
+ROOT = Path(__file__).resolve().parents[1]
 _PROCESS: subprocess.Popen | None = None
+
+__all__ = ["_warm_pointmass_kernels", "pointmass_kernels"]
 
 
 def compile_all() -> None:
@@ -44,8 +50,10 @@ def start() -> None:
     global _PROCESS
     if _PROCESS is not None or os.environ.get("RUNOUT_NO_WARM"):
         return
-    _PROCESS = subprocess.Popen([sys.executable, "-m", "runout.accuracy.warm"], stdout=subprocess.DEVNULL,
-                                stderr=subprocess.DEVNULL, env={**os.environ, "RUNOUT_NO_WARM": "1"})
+    env = {**os.environ, "RUNOUT_NO_WARM": "1",
+           "PYTHONPATH": os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH"))))}
+    _PROCESS = subprocess.Popen([sys.executable, str(Path(__file__))], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL, env=env, cwd=ROOT)
 
 
 def wait() -> None:
@@ -54,5 +62,19 @@ def wait() -> None:
         _PROCESS.wait()
 
 
-if __name__ == "__main__":  # pragma: no cover - run as a process by start()
+@pytest.fixture(scope="session", autouse=True)
+def _warm_pointmass_kernels():
+    """Start compiling the point-mass kernels at the beginning of the session; wait for it at the end."""
+    start()
+    yield
+    wait()
+
+
+@pytest.fixture
+def pointmass_kernels():
+    """Wait until the background compilation is done (point-mass tests request this first)."""
+    wait()
+
+
+if __name__ == "__main__":  # run as a process by start()
     compile_all()

@@ -1,4 +1,7 @@
-"""Scene builders shared by the MPS tests (imported as ``from mps_scenes import scene_dict``)."""
+"""The scene factory of the MPS tests (``from mps_factory import mps_scene``; tests/ is on the path of
+every test module)."""
+
+from runout.scene.load import validate
 
 
 def scene_dict(case: dict, *, effects: dict, numerics: dict, fluid: dict | None = None, **extra) -> dict:
@@ -8,3 +11,8 @@ def scene_dict(case: dict, *, effects: dict, numerics: dict, fluid: dict | None 
             "output": {"figures": False, "frames": False, "snapshots": 0}}
     data.update(extra)
     return data
+
+
+def mps_scene(case: dict, *, effects: dict, numerics: dict, fluid: dict | None = None, **extra):
+    """The validated scene of :func:`scene_dict`."""
+    return validate(scene_dict(case, effects=effects, numerics=numerics, fluid=fluid, **extra))
