@@ -36,10 +36,10 @@ import numpy as np
 
 from mps.core.vtk_series import VtkSeries
 from runout.adapters.mps.build import build_simulation
+from runout.analysis.thalweg import Thalweg
 from runout.compare.figure import plot_series, plot_terrain_overlay
 from runout.compare.schema import validate_parts
 from runout.errors import InputError
-from runout.hazard.thalweg import Thalweg
 from runout.io.table import write_csv
 from runout.pointmass import layout as L
 from runout.pointmass.simulation import run_path
