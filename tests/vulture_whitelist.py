@@ -5,10 +5,12 @@ Each line names the object and why it is used.
 # ruff: noqa
 # fmt: off
 import dem_terrains
+import dem_terrains.release
 import dem_terrains.sampler
 import mps.granular.blocks
 import mps.granular.contact
 import runout
+import runout.accuracy.effect_probes
 import runout.glide.record
 
 dem_terrains.__getattr__, dem_terrains.__dir__     # PEP 562 module attributes (lazy exports)
@@ -24,3 +26,5 @@ pytestmark                                         # pytest module marker
 terminal                                           # hypothesis / pytest attribute set on objects
 dem_terrains.sampler.INLINE_BODIES                 # used by runout.pointmass.dispatch (excluded from the scan until merged)
 mps.granular.contact.contact_row, mps.granular.blocks.COLOURS  # bound by name in the generated kernels of mps.granular.specialised
+dem_terrains.release.ERODIBLE_DEPTH               # field name used by runout.flow.effects (excluded from the scan until clean)
+runout.accuracy.effect_probes.pointmass_law_calls  # called by name in the probe subprocess (effect_probes.pointmass_counts)

@@ -125,7 +125,7 @@ def pointmass_law_calls(scene_data: dict, source: str) -> dict:
             laws[getattr(fn, "__code__", None)] = slot
     counts = {slot: 0 for slot in laws.values()}
 
-    def hook(frame, event, arg):
+    def hook(frame, event, _arg):
         if event == "call":
             slot = laws.get(frame.f_code)
             if slot is not None:

@@ -8,7 +8,6 @@ formula). ``run_one_step()`` does the work and no I/O.
 
 from __future__ import annotations
 
-import numpy as np
 from landlab import Component
 
 from runout.errors import InputError

@@ -243,7 +243,6 @@ def _rhs(H, QX, QY, geo, wall, lo, hi, params, dx, W, dH, dQX, dQY):
     theta = params[P_THETA]
     g = params[P_G]
     hold_on = params[P_HOLD] > 0.0
-    curv = params[P_CURV] > 0.0
     mu_hold = params[P_MU] * (2.0 if params[P_LAW] == LAW_SAMOSAT else 1.0)
     D, ETA, U, V = W[0], W[1], W[2], W[3]
     SDX, SEX, SUX, SVX = W[4], W[5], W[6], W[7]
@@ -424,8 +423,6 @@ def _rhs(H, QX, QY, geo, wall, lo, hi, params, dx, W, dH, dQX, dQY):
             zb = ETA[r, c] - 0.5 * SEY[r, c] - b
             dQY[r, c] -= inv_dx * (kr * 0.5 * (a + dm) * (za - zm) + kl * 0.5 * (dm + b) * (zm - zb)
                                    - 0.5 * (kr - kl) * dm * dm)
-            u = U[r, c]
-            v = V[r, c]
             gxy = geo[G_GXY, r, c]
             if gxy != 0.0:
                 ex = _eta_difference(ETA, geo, wall, H, r, c, 0, nr, nc) * inv_dx

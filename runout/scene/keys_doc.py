@@ -1,6 +1,6 @@
 """The scene-key reference (``docs/scene-keys.md``), rendered from the models' schemas.
 
-Every model that the model registry knows (:func:`runout.models.available_models`) contributes one
+Every model that the model registry knows (:func:`runout.models.model_modules`) contributes one
 section: a table of its scene keys (key path, type, default, allowed values, description) and one table
 per effect of its effect registry. Nothing is written by hand, so a new model, key or effect appears by
 itself and the committed file is checked against this output by the test suite.
@@ -16,7 +16,7 @@ from typing import Any, Iterator
 
 from runout.errors import InputError
 from runout.io.atomic import atomic_path
-from runout.models import available_models, get_model
+from runout.models import get_model, model_modules
 from runout.scene.schema import Array, Context, Number, OneOf, Section, Spec, String, Table
 
 #: where the reference lives in the repository, and the command that writes it
@@ -171,7 +171,7 @@ def model_section(model) -> str:
 
 def render(models: tuple[str, ...] | None = None) -> str:
     """The whole reference (or the sections of ``models``) as Markdown text."""
-    names = available_models() if models is None else tuple(models)
+    names = tuple(model_modules()) if models is None else tuple(models)
     sections = [model_section(get_model(name, "runout scenes keys")) for name in names]
     return "\n".join([_HEADER, *sections]).rstrip("\n") + "\n"
 

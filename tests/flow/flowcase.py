@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
 
 from runout.flow.effects import EFFECTS
 from runout.flow.solver import FlowModel, Numerics

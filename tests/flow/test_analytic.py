@@ -1,9 +1,8 @@
 """The flow model against analytic solutions (tolerances stated in each test; docs/flow.md)."""
 
 import numpy as np
-import pytest
 
-from dem_terrains import Flat, InclinedPlane, Terrain
+from dem_terrains import Flat, Terrain
 from flowcase import model
 from runout.flow.analytic import dam_break, similarity_fields
 from runout.flow.testing import plane, terrain_from_array

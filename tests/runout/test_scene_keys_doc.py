@@ -6,7 +6,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 from runout.cli.main import main
-from runout.models import available_models, get_model
+from runout.models import get_model, model_modules
 from runout.scene import keys_doc
 from runout.scene.schema import Boolean, Integer, Number, OneOf, String, Table
 
@@ -34,8 +34,8 @@ def _key_paths(spec, path=""):
 
 def test_every_model_key_and_effect_has_a_row():
     text = keys_doc.render()
-    assert available_models(), "the model registry is empty"
-    for name in available_models():
+    assert tuple(model_modules()), "the model registry is empty"
+    for name in tuple(model_modules()):
         model = get_model(name)
         section = text.split(f"## Model `{name}`\n", 1)[1].split("\n## Model `", 1)[0]
         for path in _key_paths(model.schema):
