@@ -1,15 +1,14 @@
-"""Compile the point-mass kernels of ``tests/accuracy`` and ``tests/effects`` in a background process.
+"""Compile the point-mass kernel for ``tests/accuracy`` and ``tests/effects`` in a background process.
 
-Every (terrain kernel, effect set) combination of the point-mass model is its own numba specialisation,
-7-11 s of compilation each from a cold cache; the two test folders need nine. Their conftests import
-the fixtures below (``from pointmass_warm import *``): the session fixture starts this file as a
-separate process at the beginning of the session, which compiles them into the on-disk cache on the
-second core while the tests of the other models run, and the point-mass tests request
-``pointmass_kernels`` first, which waits for it, so that the two processes never write the same cache
-index at once. The results do not depend on it: without the process every kernel compiles in the test
-that first needs it. ``RUNOUT_NO_WARM=1`` switches it off.
+The point-mass model has one compiled kernel for every effect set and terrain (about 26 s of CPU from a
+cold numba cache). Their conftests import the fixtures below (``from pointmass_warm import *``): the
+session fixture starts this file as a separate process at the beginning of the session, which compiles
+the kernel into the on-disk cache on the second core while the tests of the other models run, and the
+point-mass tests request ``pointmass_kernels`` first, which waits for it, so that the two processes
+never write the same cache index at once. The results do not depend on it: without the process the
+kernel compiles in the test that first needs it. ``RUNOUT_NO_WARM=1`` switches it off.
 
-``python tests/pointmass_warm.py`` compiles them by running tiny versions of the scenes.
+``python tests/pointmass_warm.py`` compiles it by running tiny versions of the scenes.
 """
 
 from __future__ import annotations
@@ -22,7 +21,6 @@ from pathlib import Path
 
 import pytest
 
-from runout.accuracy import effect_probes as P
 from runout.accuracy import pointmass as A
 from runout.pointmass.simulation import run_path
 
@@ -33,16 +31,12 @@ __all__ = ["_warm_pointmass_kernels", "pointmass_kernels"]
 
 
 def compile_all() -> None:
-    """Run one tiny scene per kernel combination the tests use (plain and counting builds)."""
-    # plain builds: the closed-form set on the plane, friction + drag on the bowl (formula and DEM)
+    """Run tiny scenes through the kernel: an analytic plane, the analytic bowl and its DEM."""
     run_path(A.pointmass_scene(A.plane(30.0), A.closed_form_effects(mu=0.2, c=1e-3), A.START, {"t_max_s": 1.0}))
     run_path(A.pointmass_scene({**A.BOWL, "spacing_m": 40.0}, A.DEM_EFFECTS, A.BOWL_START, {"t_max_s": 1.0}))
     with tempfile.TemporaryDirectory() as tmp:
         dem = A.write_bowl_dem(Path(tmp), 40.0)
         run_path(A.pointmass_scene({"kind": "dem", "path": str(dem)}, A.DEM_EFFECTS, A.BOWL_START, {"t_max_s": 1.0}))
-    # counting builds: every point-mass effect removed in turn
-    for effect in P.all_effects("pointmass"):
-        run_path(P.pointmass_scene(P.without("pointmass", effect), t_max_s=0.2), counting=True)
 
 
 def start() -> None:
