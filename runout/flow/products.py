@@ -7,7 +7,7 @@
   moving_cells, active_cells, max_speed_mps``;
 * ``figure.png``: peak pressure over the hillshade, with the release outline and the runout line;
 * the returned summary (the framework writes ``summary.json``): end reason, mass balance, effects,
-  runout (AIMEC definitions, :mod:`runout.flow.runout_line`) along the given line or the steepest-descent
+  runout (AIMEC definitions, :func:`runout.analysis.frame.runout_on_terrain`) along the given line or the steepest-descent
   thalweg from the release top, wall time and cell updates per second.
 """
 
@@ -17,7 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
-from runout.flow import runout_line
+from runout.analysis.frame import runout_on_terrain
+from runout.analysis.thalweg import Thalweg
+from runout.flow.runout_line import steepest_descent_line
 from runout.io.table import write_csv
 
 SERIES_COLUMNS = ("t_s", "mass_kg", "outflow_kg", "entrained_kg", "kinetic_energy_j", "potential_energy_j",
@@ -28,15 +30,20 @@ def runout_summary(terrain, result, release_depth, line_path=None, *, threshold_
                    domain_width_m: float = 600.0) -> tuple[dict, np.ndarray]:
     """Runout figures of the peak pressure along ``line_path`` (or the thalweg) and the line used."""
     if line_path is not None:
-        line, source = runout_line.read_line(line_path), str(line_path)
+        thalweg, source = Thalweg.from_file(line_path), str(line_path)
     else:
         h = np.asarray(release_depth, float).reshape(-1)
         z = np.where(h > 0, terrain.elevation, -np.inf)
-        line, source = runout_line.steepest_descent_line(terrain, int(np.argmax(z))), "steepest descent"
-    fig = runout_line.runout(result.peak_pressure_kpa, terrain, line, threshold=threshold_kpa,
-                             domain_width_m=domain_width_m)
+        thalweg = Thalweg.from_points(steepest_descent_line(terrain, int(np.argmax(z))))
+        source = "steepest descent"
+    try:
+        fig = {"threshold": threshold_kpa, "reached": True,
+               **runout_on_terrain(result.peak_pressure_kpa, terrain, thalweg, threshold=threshold_kpa,
+                                   domain_width_m=domain_width_m).to_dict()}
+    except ValueError:  # nothing above the threshold inside the analysis band
+        fig = {"threshold": threshold_kpa, "reached": False}
     fig["line"] = source
-    return fig, line
+    return fig, thalweg.xy
 
 
 def write_products(terrain, result, out_dir: Path, *, release_depth, line_path=None, figures: bool = True,
