@@ -148,3 +148,76 @@ def calibration_table(inputs: Path, calibrate, target_angle_deg, has_thalweg: bo
             raise InputError("--target-angle DEG: missing for the runout_angle target")
         table["target_runout_angle_deg"] = float(target_angle_deg)
     return table
+
+
+def _reference_of(root: Path, reference: str | None):
+    """The reference a flow scene of ``root`` is compared with: the named one, else the first null test,
+    else the first reference of any simulation type (the flow models entrainment and resistance)."""
+    from runout.analysis.reference import read_reference
+
+    ref_root = root / "reference"
+    refs = sorted(p for p in ref_root.iterdir() if p.is_dir() and any(p.glob("*_ppr.*"))) if ref_root.is_dir() else []
+    if reference is not None:
+        return read_reference(_choose(refs, reference, "reference", ref_root, "--reference"))
+    loaded = [read_reference(p) for p in refs]
+    nulls = [r for r in loaded if r.is_null_test]
+    return nulls[0] if nulls else (loaded[0] if loaded else None)
+
+
+def flow_avaframe_scene(directory: str | Path, *, release: str | None = None, reference: str | None = None,
+                        members: int = 24, workers: int = 1, out_dir: str | None = None) -> dict:
+    """A hazard scene of flow members (``[hazard] model = "flow"``) built from an AvaFrame directory.
+
+    The flow runs AvaFrame's ``samosat`` law with the parameter set of the release volume class
+    (``auto``: samosATAuto) and the reference's simulation type: ``ent`` adds ``[effects.entrainment]``
+    with ``Inputs/ENT/*.shp`` (its ``thickness`` attribute), ``res`` adds ``[effects.resistance]`` with
+    ``Inputs/RES/*.shp``, ``entres`` both; ``null`` (or no reference) neither. Nothing is fitted to the
+    reference. The ensemble varies the samosAT mu (normal, std 0.02 around the set's value) and the
+    release thickness (the release file's ci95, else normal with a 15 % standard deviation).
+    """
+    root = Path(directory).expanduser().resolve()
+    inputs = root / "Inputs"
+    if not inputs.is_dir():
+        raise InputError(f"{root}: not an AvaFrame avalanche directory (no Inputs/ folder)")
+    dems = sorted(p for p in inputs.iterdir() if p.suffix.lower() in (".asc", ".tif", ".tiff") and p.is_file())
+    if not dems:
+        raise InputError(f"{inputs}: no DEM (.asc or .tif) in it")
+    dem = _choose(dems, None, "DEM", inputs)
+    ref = _reference_of(root, reference)
+    rels = sorted((inputs / "REL").glob("*.shp")) if (inputs / "REL").is_dir() else []
+    if not rels:
+        raise InputError(f"{inputs / 'REL'}: no release shapefile (*.shp)")
+    wanted = release if release is not None else (ref.release_scenario if ref is not None and
+                                                  ref.release_scenario and len(rels) > 1 else None)
+    rel = _choose(rels, wanted, "release file", inputs / "REL", "--release")
+    thickness, ci95 = release_attributes(rel)
+    thickness = thickness or 1.0
+    sim_type = (ref.sim_type if ref is not None else None) or "null"
+    effects: dict = {"samosat": {"parameter_set": "auto"}}
+    for kind, folder, effect in (("ent", "ENT", "entrainment"), ("res", "RES", "resistance")):
+        if kind in sim_type:
+            files = sorted((inputs / folder).glob("*.shp")) if (inputs / folder).is_dir() else []
+            if not files:
+                raise InputError(f"{inputs / folder}: the reference is a {sim_type} run but there is no *.shp")
+            effects[effect] = {"path": str(files[0])}
+    data: dict = {
+        "model": "hazard",
+        "description": f"{root.name}: flow hazard study (samosAT, {sim_type}) built from the AvaFrame directory",
+        "terrain": {"kind": "dem", "path": str(dem)},
+        "release": {"kind": "polygons", "path": str(rel), "density_kg_per_m3": 200.0},
+        "effects": effects,
+        "numerics": {"t_max_s": 400.0, "stop_kinetic_energy_fraction": 0.01},
+        "hazard": {"model": "flow"},
+        "ensemble": {"members": int(members), "workers": int(workers), "vary": {
+            "effects.samosat.mu": {"distribution": "normal", "std": 0.02, "min": 0.02},
+            "release.thickness_m": ({"distribution": "ci95", "min": 0.2 * thickness} if ci95 else
+                                    {"distribution": "normal", "std": 0.15 * thickness, "min": 0.2 * thickness}),
+        }},
+        "output": {"directory": out_dir or f"runout-hazard-flow-{root.name}"},
+    }
+    thalweg = inputs / "LINES" / "path_aimec.shp"
+    if thalweg.is_file():
+        data["hazard"]["thalweg"] = str(thalweg)
+    if ref is not None:
+        data["reference"] = {"directory": str(ref.directory), "resampling": "nearest"}
+    return data

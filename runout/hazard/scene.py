@@ -1,6 +1,11 @@
-"""The ``hazard`` model: a point-mass ensemble on real terrain, its hazard maps and the comparison.
+"""The ``hazard`` model: an ensemble (point mass or flow) on real terrain, its hazard maps and the comparison.
 
-A hazard scene is a point-mass scene (``[terrain]``, ``[release]``, ``[start]``, ``[effects.*]``,
+``[hazard] model`` names the model of the members: ``pointmass`` (default, the screening model) or
+``flow`` (the depth-averaged flow, :data:`FLOW_SCHEMA`: the flow scene's ``[terrain]``, ``[release]``,
+``[effects.*]``, ``[numerics]`` plus ``[hazard]``, ``[ensemble]``, ``[reference]``; no calibration; its
+products add peak-thickness percentiles and the pressure zones, :mod:`runout.hazard.flow_study`).
+
+A point-mass hazard scene is a point-mass scene (``[terrain]``, ``[release]``, ``[start]``, ``[effects.*]``,
 ``[numerics]``, ``[output]``: the same keys and meaning, docs/pointmass.md) with ``model = "hazard"``
 and four more tables (docs/hazard.md):
 
@@ -20,14 +25,18 @@ Products: ``reach_probability.tif``, ``max_speed.tif``, ``max_pressure.tif`` (kP
 from __future__ import annotations
 
 from runout.analysis.alphabeta import PARAMETER_SETS
+from runout.flow.effects import EFFECTS as FLOW_EFFECTS
+from runout.flow.effects import FRICTION_LAWS
+from runout.flow.scene import NUMERICS as FLOW_NUMERICS
 from runout.hazard.distributions import VarySpec
 from runout.hazard.friction_sets import DEFAULT_CLASS_MU
+from runout.hazard.zones import DEFAULT_CLASSES_KPA
 from runout.hazard.tables import AB_POINTS, HAZARD_TABLES, TARGETS, calibration_target  # noqa: F401
 from runout.models import ModelSpec, RunOptions, register_model
 from runout.pointmass.effects import EFFECTS
 from runout.pointmass.scene import NUMERICS, OUTPUT_PM, START, _start_or_release
-from runout.scene.common import scene_schema
-from runout.scene.schema import Array, Boolean, FilePath, Integer, Number, String, Table
+from runout.scene.common import OUTPUT, scene_schema
+from runout.scene.schema import Array, Boolean, FilePath, Integer, Number, String, Table, _show
 from runout.scene.terrain import release_spec, terrain_spec
 
 
@@ -37,7 +46,14 @@ def _one_thalweg(section, path, ctx) -> None:
         raise ctx.error(f"{path}.thalweg_points_m", "give thalweg (a file) or thalweg_points_m, not both")
 
 
+MEMBER_MODELS = ("pointmass", "flow")
+
+_MEMBER_MODEL = String("model of the ensemble members: pointmass (the screening model, docs/pointmass.md) or "
+                       "flow (depth-averaged mass and momentum on the grid, docs/flow.md); the other tables "
+                       "follow that model's keys", choices=MEMBER_MODELS, default="pointmass")
+
 HAZARD = Table({
+    "model": _MEMBER_MODEL,
     "thalweg": FilePath("thalweg polyline (AvaFrame Inputs/LINES/path_aimec.shp, or GeoJSON) along which "
                         "the runout is measured", suffixes=(".shp", ".geojson", ".json"), optional=True),
     "thalweg_points_m": Array(Array(Number(), length=2), "thalweg vertices [[x, y], ...] (m), instead of a "
@@ -53,6 +69,23 @@ HAZARD = Table({
                                     "reference (50: the field exceeded by half the members)",
                                     minimum=0.0, maximum=100.0, default=50.0),
 }, "runout analysis along the thalweg and the footprint", checks=(_one_thalweg,))
+
+
+def _zone_classes(section, path, ctx) -> None:
+    c = list(section.zone_classes_kpa)
+    if len(set(c)) != len(c):
+        raise ctx.error(f"{path}.zone_classes_kpa", f"{c!r}: the thresholds must differ")
+
+
+#: [hazard] of a flow ensemble: no lateral footprint (the flow has its own), pressure zones
+HAZARD_FLOW = Table({k: v for k, v in HAZARD.fields.items() if k != "footprint_width_m"} | {
+    "zone_classes_kpa": Array(Number(exclusive_minimum=0.0), "peak-pressure thresholds of the zone map (kPa); "
+                              "default: 30 and 3, the red and blue zones of the Swiss hazard-zone guidelines",
+                              min_length=1, default=DEFAULT_CLASSES_KPA),
+    "zone_percentile": Number("member percentile of the peak pressure that the zones classify", minimum=0.0,
+                              maximum=100.0, default=50.0),
+}, "runout analysis along the thalweg, comparison and pressure zones of a flow ensemble",
+    checks=(_one_thalweg, _zone_classes))
 
 ENSEMBLE = Table({
     "members": Integer("number of ensemble members", minimum=1, maximum=1_000_000, default=200),
@@ -180,12 +213,78 @@ SCHEMA = scene_schema("hazard", EFFECTS, {
 }).extend(checks=(_hazard_checks,))
 
 
+ENSEMBLE_FLOW = Table({k: v for k, v in ENSEMBLE.fields.items() if k != "scale_flow_height"} | {
+    "workers": Integer("local worker processes that run the members (1: in this process); results do not "
+                       "depend on it", minimum=1, maximum=512, default=1),
+}, "the ensemble of flow members: members, sampling, distributions, workers", optional=True)
+
+
+def _flow_checks(section, path, ctx) -> None:
+    given = [n for n in FRICTION_LAWS if n in section.effects]
+    if len(given) != 1:
+        raise ctx.error("effects", f"give exactly one friction law of {', '.join(FRICTION_LAWS)} "
+                                   f"(got {', '.join(given) if given else 'none'})")
+    if section.ensemble is not None:
+        for key in section.ensemble.vary:
+            parts = key.split(".")
+            if key == "release.thickness_m":
+                continue
+            if len(parts) != 3 or parts[0] != "effects" or parts[1] not in section.effects:
+                raise ctx.error(f"ensemble.vary.{key}", "allowed: release.thickness_m or effects.NAME.KEY of an "
+                                                        "effect the scene lists (e.g. effects.samosat.mu)")
+            if section.ensemble.vary[key]["distribution"] == "ci95":
+                raise ctx.error(f"ensemble.vary.{key}.distribution", "'ci95' (the release file's confidence "
+                                                                     "interval) only varies release.thickness_m")
+
+
+#: a hazard scene of flow members ([hazard] model = "flow"): the flow model's terrain, release, effects and
+#: numerics (docs/flow.md); no [calibration]: the flow is compared, never fitted to its reference
+FLOW_SCHEMA = scene_schema("hazard", FLOW_EFFECTS, {
+    "terrain": terrain_spec(),
+    "release": release_spec(),
+    "numerics": FLOW_NUMERICS,
+    "output": OUTPUT,
+    "hazard": HAZARD_FLOW,
+    "ensemble": ENSEMBLE_FLOW,
+    "reference": REFERENCE,
+}).extend(checks=(_flow_checks,))
+
+
+class MemberModelSchema(Table):
+    """The root table of a hazard scene: the point-mass hazard schema, or :data:`FLOW_SCHEMA` when
+    ``[hazard] model = "flow"`` (the discriminator selects which keys the other tables allow)."""
+
+    def __init__(self, variants: dict):
+        base = variants["pointmass"]
+        super().__init__(base.fields, base.doc, checks=base.checks)
+        self.variants = variants
+
+    def member_model(self, value, ctx) -> str:
+        hz = value.get("hazard") if isinstance(value, dict) else None
+        name = hz.get("model", "pointmass") if isinstance(hz, dict) else "pointmass"
+        if name not in self.variants:
+            raise ctx.error("hazard.model", f"{_show(name)}: allowed: " + ", ".join(map(repr, self.variants)))
+        return name
+
+    def check(self, value, path, ctx):
+        name = self.member_model(value, ctx)
+        if name == "pointmass":
+            return super().check(value, path, ctx)
+        return self.variants[name].check(value, path, ctx)
+
+
 def run(scene, options: RunOptions) -> dict:
     """Calibrate, run the ensemble, compare with the reference and write the products."""
+    if scene.hazard.model == "flow":
+        from runout.hazard.flow_study import run_flow_study
+
+        return run_flow_study(scene, options.out_dir, members=options.extra.get("members"),
+                              workers=options.extra.get("workers"), client=options.extra.get("client"))
     from runout.hazard.study import run_study
 
     return run_study(scene, options.out_dir, members=options.extra.get("members"))
 
 
-MODEL = register_model(ModelSpec(name="hazard", doc=__doc__.splitlines()[0], schema=SCHEMA, effects=EFFECTS,
+MODEL = register_model(ModelSpec(name="hazard", doc=__doc__.splitlines()[0],
+                                 schema=MemberModelSchema({"pointmass": SCHEMA, "flow": FLOW_SCHEMA}), effects=EFFECTS,
                                  run=run))

@@ -108,7 +108,7 @@ def sample_members(setup, section, n: int, seed: int) -> tuple[list, np.ndarray,
                              "<= 0; give min > 0")
         h_key = "effects.turbulent_drag.flow_height_m"
         h0 = setup.value(h_key)
-        if section.scale_flow_height and h0 is not None and h_key not in columns:
+        if section.get("scale_flow_height", False) and h0 is not None and h_key not in columns:
             for m in range(n):
                 overrides[m][h_key] = float(overrides[m].get(h_key, h0) * mass_factors[m])
     return columns, values, overrides, mass_factors

@@ -20,7 +20,11 @@ Models (:data:`MODELS`; a model is a :class:`ValidationModel`, see there how the
   shares it (a named res/ent case is predicted, never fitted on);
 * ``pointmass-ab``: no fit to any reference: mu calibrated to the α–β runout point of the case's own
   ``pathAB`` profile (AvaFrame com3Hybrid's idea);
-* ``alphabeta``: the α–β runout point itself (angle and distance only, no footprint).
+* ``alphabeta``: the α–β runout point itself (angle and distance only, no footprint);
+* ``flow``: the depth-averaged flow (:mod:`runout.flow`), nothing fitted: AvaFrame's samosAT law with the
+  parameter set of the case's release volume class (samosATAuto) and the reference's simulation type
+  (``ent``: entrainment from ``Inputs/ENT``, ``res``: forest resistance from ``Inputs/RES``); one nominal
+  run (:func:`predict_flow`). Not in the default list (a run costs tens of seconds per case): name it.
 
 A case whose only reference is not a null simulation (avaParabola: forest resistance; avaHelixChannel:
 entrainment) takes part only when it is named (``CASE=REFERENCE``), and its rows carry the warning.
@@ -73,7 +77,7 @@ class ValidationModel:
         ``case.setup.terrain``, or a dict ``{"runout": RunoutAlongThalweg-like dict}`` for a model without
         a field. The flow model plugs in as ``ValidationModel("flow", None, None, predict)`` with
         ``predict`` running ``case.scene``'s terrain and release with its own (samosAT) parameters and
-        returning ``avalanche__max_pressure``.
+        returning ``avalanche__max_pressure`` (:func:`predict_flow`).
     """
 
     name: str
@@ -136,6 +140,37 @@ def ab_of(case) -> dict:
     return case.fit["alphabeta"]
 
 
+# -- the depth-averaged flow -----------------------------------------------------------------------
+def flow_scene_of(case):
+    """The flow hazard scene of the case (its reference's simulation type, samosAT of its volume class)."""
+    from runout.hazard.avaframe import flow_avaframe_scene
+    from runout.scene.load import validate
+
+    data = flow_avaframe_scene(case.directory, reference=case.reference.name, members=1)
+    data.pop("ensemble")
+    data["output"]["figures"] = False
+    return validate(data, source=f"avaframe:{case.directory}", base_dir=case.directory)
+
+
+def predict_flow(case, params) -> np.ndarray:
+    """Peak pressure (kPa) of the nominal flow: samosAT with the parameter set of the release volume class
+    and the reference's simulation type (entrainment, forest resistance), nothing fitted to any reference."""
+    from runout.hazard.flow_members import FlowHazardSetup
+
+    setup = FlowHazardSetup(flow_scene_of(case))
+    if setup.terrain.shape != case.setup.terrain.shape:
+        raise InputError(f"{case.name}: the flow's grid {setup.terrain.shape} differs from the case's "
+                         f"{case.setup.terrain.shape}")
+    result = setup.model.run(setup.depth)
+    sam = setup.effects["samosat"]
+    params["how"] = (f"samosAT {sam['parameter_set']} (mu {sam['mu']:g}), "
+                     f"{'+'.join(n for n in setup.effects if n != 'samosat') or 'null'}, no fit")
+    params[MU] = float(sam["mu"])
+    case.fit["flow"] = {k: result.summary.get(k) for k in ("end_reason", "end_time_s", "steps",
+                                                          "mass_balance_relative_error")}
+    return np.asarray(result.peak_pressure_kpa, dtype=float)
+
+
 def models(members: int) -> dict:
     """The registered validation models (:class:`ValidationModel`) for ensembles of ``members``."""
     return {
@@ -145,6 +180,7 @@ def models(members: int) -> dict:
                                         lambda case, p: predict_pointmass(case, p, members)),
         "alphabeta": ValidationModel("alphabeta", None, lambda case, training: {"how": "alpha point"},
                                      lambda case, p: {"runout": ab_of(case)}),
+        "flow": ValidationModel("flow", None, lambda case, training: {}, predict_flow),
     }
 
 

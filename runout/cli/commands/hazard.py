@@ -1,16 +1,19 @@
-"""Hazard maps on real terrain: an ensemble of point-mass runs, calibrated to a reference.
+"""Hazard maps on real terrain: an ensemble of point-mass runs (or of depth-averaged flows), compared with a reference.
 
 SCENE is a hazard scene (model = "hazard"; see docs/hazard.md and examples/ava*.toml) or an embedded
 one; --avaframe DIR builds the scene from an AvaFrame avalanche directory as it is (Inputs/ DEM,
 Inputs/REL/*.shp, Inputs/LINES/path_aimec.shp, reference/<test>/). Products: reach_probability.tif,
 max_speed.tif, max_pressure.tif (kPa) and their percentiles (aligned with the DEM), comparison.tif,
 members.csv, calibration.csv, comparison.json, paths.geojson, hazard_map.png, summary.json.
+--model flow runs depth-averaged flow members instead (samosAT, parameter set of the release volume class,
+the reference's simulation type, never fitted): max_thickness/max_speed/max_pressure and percentiles,
+reach_probability.tif, pressure_zones.tif/.png (default 30 and 3 kPa: red and blue zones).
 """
 
 from __future__ import annotations
 
 NAME = "hazard"
-HELP = "hazard maps from a point-mass ensemble on real terrain, compared with a reference"
+HELP = "hazard maps from a point-mass or flow ensemble on real terrain, compared with a reference"
 ORDER = 17
 
 DEFAULT_SCENE = "hazard_parabola"
@@ -27,6 +30,14 @@ def configure(parser) -> None:
                         help="with 'validate': comma-separated models (default: pointmass,pointmass-ab,alphabeta)")
     parser.add_argument("--avaframe", default=None, metavar="DIR",
                         help="build the scene from an AvaFrame avalanche directory (e.g. examples/avaframe/avaKot)")
+    parser.add_argument("--model", default=None, choices=("pointmass", "flow"),
+                        help="with --avaframe: model of the members: pointmass (default, the screening model: "
+                             "calibrated mu, widened paths) or flow (depth-averaged flow, samosAT with the "
+                             "parameter set of the release volume class and the reference's simulation type "
+                             "null/ent/res; never fitted to the reference; default 24 members); with "
+                             "'validate': same as --models")
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help="flow members: run them on N local worker processes (same results as 1)")
     parser.add_argument("--release", default=None, metavar="NAME", help="with --avaframe: release file of Inputs/REL")
     parser.add_argument("--reference", default=None, metavar="NAME",
                         help="with --avaframe: reference result folder of reference/")
@@ -60,9 +71,19 @@ def load(args):
 
         from runout.hazard.avaframe import avaframe_scene
 
-        calibrate = False if args.no_calibration else (args.calibrate or True)
-        data = avaframe_scene(args.avaframe, release=args.release, reference=args.reference,
-                              members=args.members or 200, calibrate=calibrate, target_angle_deg=args.target_angle)
+        if args.model == "flow":
+            if args.calibrate or args.target_angle is not None:
+                raise InputError("--calibrate and --target-angle choose the point mass's mu; the flow model "
+                                 "takes samosAT's parameter set of the release volume class (no fit)")
+            from runout.hazard.avaframe import flow_avaframe_scene
+
+            data = flow_avaframe_scene(args.avaframe, release=args.release, reference=args.reference,
+                                       members=args.members or 24, workers=args.workers or 1)
+        else:
+            calibrate = False if args.no_calibration else (args.calibrate or True)
+            data = avaframe_scene(args.avaframe, release=args.release, reference=args.reference,
+                                  members=args.members or 200, calibrate=calibrate,
+                                  target_angle_deg=args.target_angle)
         scene = validate(data, source=f"avaframe:{args.avaframe}", base_dir=Path(args.avaframe))
     else:
         if args.release is not None or args.reference is not None or args.calibrate or args.target_angle:
@@ -72,9 +93,19 @@ def load(args):
     if scene.model != "hazard":
         raise InputError(f"{scene.source}: key 'model': {scene.model!r}: 'runout hazard' runs hazard scenes "
                          "(model = \"hazard\"); use 'runout simulate' for the others")
+    if args.model is not None and args.avaframe is None and scene.hazard.model != args.model:
+        raise InputError(f"--model {args.model}: the scene {scene.source} names [hazard] model = "
+                         f"{scene.hazard.model!r}; --model chooses the model of a scene built with --avaframe")
     overrides = parse_overrides(args.set) if args.set else {}
     if args.members is not None and scene.values.get("ensemble") is not None:
         overrides["ensemble.members"] = args.members
+    if args.workers is not None:
+        if args.workers < 1:
+            raise InputError(f"--workers {args.workers}: expected an integer >= 1")
+        if scene.hazard.model != "flow" or scene.values.get("ensemble") is None:
+            raise InputError("--workers runs flow members ([hazard] model = \"flow\" with an [ensemble]); the "
+                             "point-mass ensemble runs in one parallel kernel")
+        overrides["ensemble.workers"] = args.workers
     if overrides:
         scene = scene.with_values(overrides)
     if args.no_calibration and scene.values.get("calibration") is not None:
@@ -116,7 +147,8 @@ def run_validate(args) -> int:
         raise InputError("runout hazard validate: give AvaFrame case directories (CASE_DIR[=REFERENCE] ...)")
     from runout.scene.overrides import parse_overrides
 
-    names = tuple(m.strip() for m in args.models.split(",")) if args.models else MODELS
+    models = args.models or args.model
+    names = tuple(m.strip() for m in models.split(",")) if models else MODELS
     overrides = parse_overrides(args.set) if args.set else None
     members = args.members or 100
     cases = []
@@ -162,7 +194,16 @@ def run(args) -> int:
     comp = summary["comparison"]
     for note in comp.get("notes", []):
         print(note)
-    lines = [("members", summary["members"]), ("footprint width (m)", f"{summary['footprint_width_m']:.1f}")]
+    if summary.get("member_model") == "flow":
+        lines = [("members (flow)", summary["members"]),
+                 ("friction", ", ".join(f"{k}: {v}" for k, v in summary["effects"].items())),
+                 ("nominal runout angle", f"{summary['nominal']['runout_angle_deg']:.3f} deg "
+                                          f"({summary['nominal']['end_reason']})")]
+        zones = summary["zones"]
+        lines.append(("pressure zones (" + zones["field"].replace("max_pressure_", "") + ")",
+                      ", ".join(f"{k}: {v:.0f} m2" for k, v in zones["area_m2"].items())))
+    else:
+        lines = [("members", summary["members"]), ("footprint width (m)", f"{summary['footprint_width_m']:.1f}")]
     cal = comp.get("calibration")
     if cal:
         src = cal.get("source", {})

@@ -1,0 +1,63 @@
+"""Run ensemble members given by a member function: in process, on local worker processes, or on Dask.
+
+The point-mass ensemble runs all its members in one parallel numba kernel
+(:func:`runout.pointmass.ensemble.run_members`); a model whose member is a whole simulation (the
+depth-averaged flow) runs members as tasks instead. A *job* is a picklable callable ``job(index) ->
+result``; its result depends only on the member index (and the job's own data: scene and seed), never on
+the worker, the chunking or the order of completion, so the three engines give identical results.
+Results come back in member order.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+from runout.errors import InputError
+
+
+def chunks(n: int, size: int) -> list[range]:
+    """Member indices ``0..n-1`` in consecutive ranges of at most ``size``."""
+    size = max(1, int(size))
+    return [range(a, min(a + size, n)) for a in range(0, n, size)]
+
+
+def run_chunk(job: Callable, indices: Sequence[int]) -> list:
+    """``[job(i) for i in indices]`` (the unit of work of the worker engines)."""
+    return [job(int(i)) for i in indices]
+
+
+def run_members(job: Callable, n: int, *, workers: int = 1, client=None, chunk_members: int | None = None) -> list:
+    """Results of members ``0..n-1`` of ``job``, in member order.
+
+    Parameters
+    ----------
+    job : callable
+        ``job(index) -> result``; picklable when ``workers > 1`` or with a ``client``.
+    n : int
+        Number of members.
+    workers : int
+        Local worker processes (1: in this process). Processes are started with ``forkserver`` (no fork of a
+        threaded parent).
+    client : distributed.Client, optional
+        Run chunks as Dask tasks on its workers instead.
+    chunk_members : int, optional
+        Members per task (default: n / (4 workers), at least 1).
+    """
+    if n < 1:
+        raise InputError(f"ensemble.members: {n!r}: expected >= 1")
+    if workers < 1:
+        raise InputError(f"--workers {workers}: expected an integer >= 1")
+    if client is None and workers == 1:
+        return run_chunk(job, range(n))
+    slots = workers if client is None else max(1, len(client.scheduler_info().get("workers", {})) or 1)
+    parts = chunks(n, chunk_members or max(1, n // (4 * slots)))
+    if client is not None:
+        futures = [client.submit(run_chunk, job, list(part), pure=False) for part in parts]
+        done = client.gather(futures)
+    else:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("forkserver")) as pool:
+            done = list(pool.map(run_chunk, [job] * len(parts), [list(p) for p in parts]))
+    return [r for part in done for r in part]
