@@ -124,3 +124,33 @@ def test_flow_hazard_scene_keys():
         validate(raw, source="<test>")
     with pytest.raises(InputError, match="hazard.model"):
         flow_scene(model="mps")
+
+
+@pytest.mark.parametrize("case, sim_type, extra", [("avaKot", "null", set()),
+                                                   ("avaHelixChannel", "ent", {"entrainment"}),
+                                                   ("avaParabola", "res", {"resistance"})])
+def test_avaframe_flow_scene_takes_the_reference_simulation_type(tmp_path, capsys, case, sim_type, extra):
+    from runout.cli.main import main
+    from runout.scene.load import load_scene
+
+    out = tmp_path / "flow.toml"
+    assert main(["hazard", "--avaframe", f"examples/avaframe/{case}", "--model", "flow", "--members", "3",
+                 "--write-scene", str(out)]) == 0
+    scene = load_scene(str(out))
+    assert scene.hazard.model == "flow" and "calibration" not in scene.raw
+    assert set(scene.effects) == {"samosat"} | extra and scene.effects["samosat"].parameter_set == "auto"
+    from runout.analysis.reference import read_reference
+
+    assert scene.ensemble.members == 3
+    assert (read_reference(scene.reference.directory).sim_type or "null") == sim_type
+
+
+def test_flow_model_options(capsys):
+    from runout.cli.main import main
+
+    with pytest.raises(SystemExit):
+        main(["hazard", "--help"])
+    assert "--model {pointmass,flow}" in capsys.readouterr().out
+    assert main(["hazard", "--avaframe", "examples/avaframe/avaKot", "--model", "flow", "--calibrate",
+                 "reference"]) == 2
+    assert "no fit" in capsys.readouterr().err
