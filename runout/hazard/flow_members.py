@@ -81,7 +81,7 @@ class FlowHazardSetup:
             return self.effects["samosat"].get(dotted.rsplit(".", 1)[-1])
         return node
 
-    def job(self, overrides: list[dict], mass_factors) -> "FlowJob":
+    def job(self, overrides: list[dict], mass_factors) -> FlowJob:
         """The picklable member job of these members."""
         factors = None if mass_factors is None else tuple(float(f) for f in mass_factors)
         return FlowJob(copy.deepcopy(dict(self.scene.raw)), self.scene.source, str(self.scene.base_dir),
@@ -127,7 +127,7 @@ class FlowJob:
     def __call__(self, index: int) -> dict:
         from runout.flow.effects import EFFECTS
 
-        scene, terrain, model, depth = self._base()
+        scene, _, model, depth = self._base()
         member = copy.copy(model)
         if self.overrides[index]:
             member.effects = EFFECTS.build(scene.with_values(self.overrides[index]).effects)

@@ -30,15 +30,23 @@ from runout.flow.effects import FRICTION_LAWS
 from runout.flow.scene import NUMERICS as FLOW_NUMERICS
 from runout.hazard.distributions import VarySpec
 from runout.hazard.friction_sets import DEFAULT_CLASS_MU
-from runout.hazard.zones import DEFAULT_CLASSES_KPA
 from runout.hazard.tables import AB_POINTS, HAZARD_TABLES, TARGETS, calibration_target  # noqa: F401
+from runout.hazard.zones import DEFAULT_CLASSES_KPA
 from runout.models import ModelSpec, RunOptions, register_model
 from runout.pointmass.effects import EFFECTS
 from runout.pointmass.scene import NUMERICS, OUTPUT_PM, START, _start_or_release
 from runout.scene.common import OUTPUT, scene_schema
-from runout.scene.schema import Array, Boolean, FilePath, Integer, Number, String, Table, _show
+from runout.scene.schema import (
+    Array,
+    Boolean,
+    FilePath,
+    Integer,
+    Number,
+    String,
+    Table,
+    _show,
+)
 from runout.scene.terrain import release_spec, terrain_spec
-
 
 
 def _one_thalweg(section, path, ctx) -> None:

@@ -197,8 +197,8 @@ def run(args) -> int:
     if summary.get("member_model") == "flow":
         lines = [("members (flow)", summary["members"]),
                  ("friction", ", ".join(f"{k}: {v}" for k, v in summary["effects"].items())),
-                 ("nominal runout angle", f"{summary['nominal']['runout_angle_deg']:.3f} deg "
-                                          f"({summary['nominal']['end_reason']})")]
+                 ("nominal runout angle", (f"{summary['nominal']['runout_angle_deg']:.3f} deg "
+                                           f"({summary['nominal']['end_reason']})"))]
         zones = summary["zones"]
         lines.append(("pressure zones (" + zones["field"].replace("max_pressure_", "") + ")",
                       ", ".join(f"{k}: {v:.0f} m2" for k, v in zones["area_m2"].items())))
