@@ -22,7 +22,7 @@ from runout.run import write_json
 
 #: model -> module with ``ladders(quick)``
 MODULES = {"pointmass": "runout.accuracy.pointmass", "mps": "runout.accuracy.mps",
-           "granular": "runout.accuracy.granular"}
+           "granular": "runout.accuracy.granular", "flow": "runout.accuracy.flow"}
 DEFAULT_OUT = Path("runout-output") / "accuracy"
 
 
