@@ -154,3 +154,25 @@ def test_flow_model_options(capsys):
     assert main(["hazard", "--avaframe", "examples/avaframe/avaKot", "--model", "flow", "--calibrate",
                  "reference"]) == 2
     assert "no fit" in capsys.readouterr().err
+
+
+#: measured with the flow model on the shipped avaKot (benchmarks/flow-avaframe.md): runout angle minus
+#: com1DFA's (avaKotNullTest, AIMEC along path_aimec, 1 kPa) and IoU of peak pressure > 1 kPa (2026-12-20;
+#: the goals are |d angle| <= 0.5 deg and IoU >= 0.8: avaKot misses both)
+AVAKOT_ANGLE_DIFFERENCE_DEG = 0.876
+AVAKOT_IOU = 0.628
+
+
+def test_flow_side_by_side_with_com1dfa_on_avakot():
+    """samosAT small (release volume class), null run, nothing fitted: the measured figures, within
+    0.1 deg (two runout cells of the 5 m grid move the angle by ~0.1 deg) and 0.02 in IoU."""
+    from runout.analysis.reference import resample_to_terrain
+    from runout.hazard.validate import load_case, predict_flow, score
+
+    case = load_case("examples/avaframe/avaKot", members=1)
+    params = {}
+    pred = predict_flow(case, params)
+    assert params["how"].startswith("samosAT small (mu 0.22), null")
+    sc = score(case, pred, resample_to_terrain(case.reference.ppr_path, case.setup.terrain, "nearest"))
+    assert sc["angle_error_deg"] == pytest.approx(AVAKOT_ANGLE_DIFFERENCE_DEG, abs=0.1)
+    assert sc["iou"] == pytest.approx(AVAKOT_IOU, abs=0.02)
