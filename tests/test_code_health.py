@@ -10,11 +10,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("dem_terrains", "mps", "runout")
-#: areas owned by other engineers this round (pointmass and flow being rewritten; hazard and its
-#: runout/analysis landed with findings of their own): their findings were reported to the lead, and an
-#: entry goes once its area is clean
-NOT_YET = ("runout/pointmass", "runout/hazard", "runout/analysis", "runout/flow", "tests/pointmass",
-           "tests/hazard", "tests/flow")
+#: paths left out of the vulture scan while their findings are being cleaned up (none at present)
+NOT_YET: tuple[str, ...] = ()
 
 
 def _tool(name: str) -> str:
@@ -32,7 +29,7 @@ def test_ruff_finds_no_unused_imports_or_variables():
 
 def test_vulture_finds_no_unused_code():
     result = _run(_tool("vulture"), *PACKAGES, "tests", "tests/vulture_whitelist.py", "--min-confidence", "60",
-                  "--ignore-decorators", "@*.register,@effect,@pytest.fixture",
+                  "--ignore-decorators", "@*.register,@register,@effect,@pytest.fixture",
                   "--exclude", ",".join(("tests/data",) + NOT_YET))
     assert result.returncode == 0, result.stdout[-4000:] + result.stderr[-2000:]
 

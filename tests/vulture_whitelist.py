@@ -11,7 +11,16 @@ import mps.granular.blocks
 import mps.granular.contact
 import runout
 import runout.accuracy.effect_probes
+import runout.analysis.aimec
+import runout.flow.scene
 import runout.glide.record
+import runout.hazard.calibrate
+import runout.hazard.releases
+import runout.hazard.scene
+import runout.pointmass.api
+import runout.pointmass.layout
+import runout.pointmass.scene
+import runout.pointmass.surfaces
 
 dem_terrains.__getattr__, dem_terrains.__dir__     # PEP 562 module attributes (lazy exports)
 runout.__getattr__, runout.__dir__                 # PEP 562 module attributes (lazy point-mass API)
@@ -28,3 +37,14 @@ dem_terrains.sampler.INLINE_BODIES                 # used by runout.pointmass.di
 mps.granular.contact.contact_row, mps.granular.blocks.COLOURS  # bound by name in the generated kernels of mps.granular.specialised
 dem_terrains.release.ERODIBLE_DEPTH               # field name used by runout.flow.effects (excluded from the scan until clean)
 runout.accuracy.effect_probes.pointmass_law_calls  # called by name in the probe subprocess (effect_probes.pointmass_counts)
+runout.analysis.aimec.RunoutAlongThalweg.z_release_m, runout.analysis.aimec.RunoutAlongThalweg.z_runout_m  # dataclass fields, read through to_dict()
+runout.analysis.aimec.RunoutAlongThalweg.x_runout_m, runout.analysis.aimec.RunoutAlongThalweg.y_runout_m    # dataclass fields, read through to_dict()
+runout.hazard.calibrate.Calibration.residual_deg, runout.hazard.calibrate.Calibration.residual_mps  # dataclass fields of the calibration report
+runout.hazard.releases.ReleaseRegion.fall_y        # dataclass field (the fall direction's y, next to fall_x)
+runout.flow.scene.MODEL, runout.hazard.scene.MODEL, runout.pointmass.scene.MODEL  # the registered ModelSpec (register_model at import)
+runout.pointmass.api.load_release, runout.pointmass.api.run_ensemble  # public Python API (README example)
+runout.pointmass.api.PathResult.max_pressure, runout.pointmass.api.PathResult.write_geotiffs  # public Python API
+runout.pointmass.api.EnsembleResult.write_geotiffs  # public Python API (README example)
+runout.pointmass.layout.N_STATE, runout.pointmass.layout.N_DERIV, runout.pointmass.layout.N_GRID  # record sizes (layout documentation)
+runout.pointmass.layout.D_X, runout.pointmass.layout.D_Y, runout.pointmass.layout.D_U, runout.pointmass.layout.D_W, runout.pointmass.layout.D_S  # derivative indices (layout documentation)
+runout.pointmass.surfaces.T_BOWL                   # terrain code of the bowl (the table of codes)

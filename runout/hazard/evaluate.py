@@ -370,8 +370,3 @@ def pointmass_base(scene):
     raw["model"] = "pointmass"
     raw["output"] = {"flow_density_kg_per_m3": scene.output.flow_density_kg_per_m3, "figures": False}
     return validate(raw, source=scene.source, base_dir=scene.base_dir)
-
-
-def speed_threshold(density: float, threshold_kpa: float) -> float:
-    """Speed whose pressure rho V^2 / 1000 equals the threshold (m/s)."""
-    return math.sqrt(1000.0 * threshold_kpa / density)

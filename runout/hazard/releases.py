@@ -96,13 +96,3 @@ def release_regions(terrain, depth) -> list[ReleaseRegion]:
             fall_x=ex, fall_y=ey, tan_slope=norm, distance_m=along - along.min() + dx))
     regions.sort(key=lambda r: -r.mass_fraction)
     return regions
-
-
-def release_node_speeds(region: ReleaseRegion, mu) -> np.ndarray:
-    """Speeds (m/s) at the region's nodes for each friction coefficient: shape (len(mu), nodes).
-
-    V² = 2 g d_n (tan θ_r − μ), 0 where μ ≥ tan θ_r (the module docstring).
-    """
-    mu = np.atleast_1d(np.asarray(mu, dtype=float))
-    v2 = 2.0 * G * region.distance_m[None, :] * (region.tan_slope - mu[:, None])
-    return np.sqrt(np.maximum(v2, 0.0))

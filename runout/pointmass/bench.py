@@ -112,7 +112,7 @@ def _dem_scene(kot: Path):
     }, source="bench:avaKot")
 
 
-def _members(scene, n, seed, vary_c_key, c_range, jitter_m, mu_range):
+def _members(scene, n, seed, c_range, jitter_m, mu_range):
     """n variants: Latin-hypercube mu, drag and start offsets around the release centroid."""
     from runout.pointmass.ensemble import build_members
     from runout.pointmass.sweep import latin_hypercube
@@ -148,10 +148,10 @@ def _time(fn, repeat_s: float = 1.0, min_repeats: int = 1):
             return best, cpu, result, walls
 
 
-def _case(name, scene, n_members, quick, out, ref_kwargs, c_range, jitter_m, mu_range, extra_sizes=()):
+def _case(name, scene, n_members, quick, out, c_range, jitter_m, mu_range, extra_sizes=()):
     print(f"\n== {name} ==")
 
-    members, starts, params, fparams = _members(scene, max(n_members, *extra_sizes, 1), 11, None,
+    members, starts, params, fparams = _members(scene, max(n_members, *extra_sizes, 1), 11,
                                                 c_range, jitter_m, mu_range)
     model = members.model
     t0 = time.perf_counter()
@@ -160,7 +160,7 @@ def _case(name, scene, n_members, quick, out, ref_kwargs, c_range, jitter_m, mu_
     t0 = time.perf_counter()
     model.run(starts[:2], params[:2], fparams[:2], parallel=True)
     compile_parallel = time.perf_counter() - t0
-    wall1, cpu1, one, _ = _time(lambda: model.run(starts[:1], params[:1], fparams[:1], parallel=False))
+    wall1, _, one, _ = _time(lambda: model.run(starts[:1], params[:1], fparams[:1], parallel=False))
     steps1 = one.member_steps
     o = one.out[0]
     print(f"compile (first call): serial kernel {compile_serial:.1f} s, parallel kernel {compile_parallel:.1f} s")
@@ -220,7 +220,7 @@ def run_benchmark(args) -> dict:
     n = 1000 if quick else 10000
     if target in (None, "valley"):
         figures["valley"] = _case("valley (paper's eq. 6 with a 300 m run-out), friction + curvature + B V + C V^2",
-                                  _valley_scene(), n, quick, out, {}, (500.0, 3000.0), 10.0, (0.2, 0.35))
+                                  _valley_scene(), n, quick, out, (500.0, 3000.0), 10.0, (0.2, 0.35))
     if target in (None, "dem"):
         kot = Path(__file__).resolve().parents[2] / "examples" / "avaframe" / "avaKot"
         if not kot.is_dir():
@@ -229,7 +229,7 @@ def run_benchmark(args) -> dict:
         else:
             scene = _dem_scene(kot)
             c_range = tuple(L.GRAVITY / (xi * 1.0) for xi in (3000.0, 800.0))
-            figures["dem"] = _case("avaKot DEM (bicubic), friction + curvature + Voellmy", scene, n, quick, out, {},
+            figures["dem"] = _case("avaKot DEM (bicubic), friction + curvature + Voellmy", scene, n, quick, out,
                                    c_range, 20.0, (0.35, 0.55), extra_sizes=(1000,) if n != 1000 else ())
             wall = figures["dem"]["ensemble_1000_wall_s"]
             print(f"1000-member avaKot ensemble: {wall:.2f} s against one com1DFA run {COM1DFA_KOT_S:.0f} s "

@@ -158,7 +158,7 @@ def _member_attempt(m, inp, start2, record, rec, spreading, cap_vis, cap_main):
             sub = (q[Q_X], q[Q_Y], q[Q_U], q[Q_W], q[Q_M], q[Q_S], q[Q_SH])
             pt = (np.int64(q[Q_ID]), np.int64(q[Q_PARENT]), np.int64(q[Q_DEPTH]), q[Q_WEIGHT],
                   np.int64(q[Q_CURSOR]), np.int64(SUB_POINT))
-            r2, t2, st2, z2, z02, vmax2 = integrate_point(
+            r2, t2, st2, z2, _z02, vmax2 = integrate_point(
                 pt, sub, q[Q_T], inp, (rec, loc_node, loc_v, ctr, pend, mp, env), (record, bin_m))
             total += q[Q_WEIGHT] * st2[ST_M]
             if vmax2 > vmax_all:

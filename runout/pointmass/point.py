@@ -309,8 +309,8 @@ def _spawn(st, t, depth, pid, weight, cursor, us, prm, pend, ctr, ter):
 @njit(cache=True, error_model="numpy")
 def _branch(pt, cursor, st, de, t, ter, prm, pend, ctr):
     """Spawn the children of a point whose branching is due; returns ``(state, need_eval)``."""
-    pid, parent, depth, weight, cursor0, is_main = pt
-    zz, p, q, a, b, c, s4 = surface_at(ter, st[ST_X], st[ST_Y])
+    pid, parent, depth, weight, _cursor0, is_main = pt
+    zz, p, q, a, b, c, _status = surface_at(ter, st[ST_X], st[ST_Y])
     us = lateral_speed_slot(prm, de[D_SPEED], st[ST_M], math.sqrt(1.0 + p * p + q * q))
     seg = ctr[K_NMAIN] - 2 if is_main == MAIN_STORED else cursor
     mass = _spawn(st, t, depth, pid, weight, max(seg, 0), us, prm, pend, ctr, ter)

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from runout.pointmass.layout import G_DX, G_NCOLS, G_NROWS, G_X0, G_Y0
@@ -103,10 +102,3 @@ def compact_visits(nodes, speeds, count):
             nodes[k] = nodes[j]
             speeds[k] = speeds[j]
     return k + 1
-
-
-def node_field(n_nodes: int, nodes: np.ndarray, values: np.ndarray, fill: float = np.nan) -> np.ndarray:
-    """A node array with ``values`` at ``nodes`` and ``fill`` elsewhere."""
-    out = np.full(n_nodes, fill, dtype=np.float64)
-    out[np.asarray(nodes, dtype=np.int64)] = values
-    return out

@@ -11,7 +11,3 @@ from runout.scene.schema import Context
 def model(terrain, effects: dict, **numerics) -> FlowModel:
     built = EFFECTS.build(EFFECTS.table_spec().check(effects, "effects", Context(source="test")))
     return FlowModel(terrain, built, Numerics(**numerics))
-
-
-def total_mass(result) -> float:
-    return float(result.series["mass_kg"][-1])

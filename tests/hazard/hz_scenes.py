@@ -23,7 +23,6 @@ WIDTH = 300.0
 Z0 = 600.0
 MEAN_SLOPE_DEG = 34.0
 #: the effect set of every point-mass run in tests/hazard and tests/compare (one kernel)
-EFFECT_SET = ("friction", "viscous_drag", "turbulent_drag")
 #: with the avaframe builder's scenes (friction, turbulent drag): add the zero viscous drag
 ZERO_VISCOUS = "effects.viscous_drag.b_per_unit_mass_per_s=0.0"
 X0_MAP = 500000.0     # a projected CRS (EPSG:31287, as the AvaFrame cases): map x of the DEM's left edge
