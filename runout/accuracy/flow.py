@@ -72,7 +72,10 @@ def similarity_rung(dx: float) -> Rung:
     qa = ha * np.hypot(ua, va)
     eh = float(np.linalg.norm(r.final_thickness_m - ha) / np.linalg.norm(ha))
     ehu = float(np.linalg.norm(r.final_thickness_m * r.final_speed_mps - qa) / np.linalg.norm(qa))
-    return Rung(setting=dx, error=eh, wall_s=wall, extra={"error_hu": ehu, "steps": r.summary["steps"]})
+    centre = float((r.final_thickness_m * xi).sum() / r.final_thickness_m.sum())
+    centre_exact = float((ha * xi).sum() / ha.sum())
+    return Rung(setting=dx, error=eh, wall_s=wall, extra={"error_hu": ehu, "steps": r.summary["steps"],
+                                                          "centre_m": centre, "centre_exact_m": centre_exact})
 
 
 def ladders(quick: bool = False) -> list[Ladder]:

@@ -41,6 +41,19 @@ def _choose(paths: list[Path], name: str | None, what: str, where: Path, option:
     raise InputError(f"{where}: {len(paths)} {what}s ({', '.join(p.name for p in paths)}); {how}")
 
 
+def _avaframe_inputs(directory) -> tuple[Path, Path, Path]:
+    """The avalanche directory, its ``Inputs/`` folder and its one DEM (one-line errors otherwise)."""
+    root = Path(directory).expanduser().resolve()
+    inputs = root / "Inputs"
+    if not inputs.is_dir():
+        raise InputError(f"{root}: not an AvaFrame avalanche directory (no Inputs/ folder)")
+    dems = sorted(p for p in inputs.iterdir() if p.suffix.lower() in (".asc", ".tif", ".tiff") and p.is_file())
+    if not dems:
+        raise InputError(f"{inputs}: no DEM (.asc or .tif) in it")
+    dem = _choose(dems, None, "DEM", inputs)
+    return root, inputs, dem
+
+
 def release_attributes(path: Path) -> tuple[float | None, float | None]:
     """Thickness and ci95 of the first polygon of a release file (None where absent)."""
     from dem_terrains.vector import read_polygons
@@ -72,14 +85,7 @@ def avaframe_scene(directory: str | Path, *, release: str | None = None, referen
     """
     from runout.analysis.reference import read_reference
 
-    root = Path(directory).expanduser().resolve()
-    inputs = root / "Inputs"
-    if not inputs.is_dir():
-        raise InputError(f"{root}: not an AvaFrame avalanche directory (no Inputs/ folder)")
-    dems = sorted(p for p in inputs.iterdir() if p.suffix.lower() in (".asc", ".tif", ".tiff") and p.is_file())
-    if not dems:
-        raise InputError(f"{inputs}: no DEM (.asc or .tif) in it")
-    dem = _choose(dems, None, "DEM", inputs)
+    root, inputs, dem = _avaframe_inputs(directory)
     refs = []
     ref_root = root / "reference"
     if ref_root.is_dir():
@@ -175,14 +181,7 @@ def flow_avaframe_scene(directory: str | Path, *, release: str | None = None, re
     reference. The ensemble varies the samosAT mu (normal, std 0.02 around the set's value) and the
     release thickness (the release file's ci95, else normal with a 15 % standard deviation).
     """
-    root = Path(directory).expanduser().resolve()
-    inputs = root / "Inputs"
-    if not inputs.is_dir():
-        raise InputError(f"{root}: not an AvaFrame avalanche directory (no Inputs/ folder)")
-    dems = sorted(p for p in inputs.iterdir() if p.suffix.lower() in (".asc", ".tif", ".tiff") and p.is_file())
-    if not dems:
-        raise InputError(f"{inputs}: no DEM (.asc or .tif) in it")
-    dem = _choose(dems, None, "DEM", inputs)
+    root, inputs, dem = _avaframe_inputs(directory)
     ref = _reference_of(root, reference)
     rels = sorted((inputs / "REL").glob("*.shp")) if (inputs / "REL").is_dir() else []
     if not rels:

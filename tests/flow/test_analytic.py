@@ -4,30 +4,13 @@ import numpy as np
 
 from dem_terrains import Flat, Terrain
 from flowcase import model
-from runout.flow.analytic import dam_break, similarity_fields
-from runout.flow.testing import plane, terrain_from_array
-
-PHI = np.radians(22.0)
+from runout.accuracy.flow import dam_break_rung, similarity_rung
 
 
 def dam_break_errors(dx):
     """Relative L2 errors of h and h u at t = 5 s between the rarefaction head and the front + 20 m."""
-    ncol = int(round(300 / dx)) + 1
-    nodata = np.zeros((5, ncol), bool)
-    nodata[0] = nodata[-1] = True                    # walls on both sides: a 1-D channel
-    t = terrain_from_array(plane(5, ncol, dx, 22.0, z0_m=500.0), dx, xmin_m=-160.0, nodata=nodata)
-    x, y = t.node_xy()
-    xi = x / np.cos(PHI)
-    h = np.where((xi > -120) & (xi <= 0) & ~t.nodata_mask, 1.0, 0.0)
-    m = model(t, {"coulomb_friction": {"mu": float(np.tan(np.radians(21.0)))}}, t_max_s=5.0,
-              stop_kinetic_energy_fraction=0.0)
-    r = m.run(h)
-    ha, ua, a, b = dam_break(xi, 5.0)
-    sel = (y == 2 * dx) & (xi > a) & (xi < b + 20)
-    hn, un = r.final_thickness_m[sel], r.final_speed_mps[sel]
-    eh = np.linalg.norm(hn - ha[sel]) / np.linalg.norm(ha[sel])
-    ehu = np.linalg.norm(hn * un - (ha * ua)[sel]) / np.linalg.norm((ha * ua)[sel])
-    return eh, ehu
+    rung = dam_break_rung(dx)
+    return rung.error, rung.extra["error_hu"]
 
 
 def test_dam_break_front_half_converges():
@@ -38,21 +21,9 @@ def test_dam_break_front_half_converges():
 
 
 def similarity_errors(dx):
-    zeta = np.radians(35.0)
-    nx, ny = int(round(330 * np.cos(zeta) / dx)) + 1, int(round(280 / dx)) + 1
-    t = terrain_from_array(plane(ny, nx, dx, 35.0, z0_m=500.0), dx, xmin_m=-110 * np.cos(zeta), ymin_m=-140.0)
-    x, y = t.node_xy()
-    xi = x / np.cos(zeta)
-    h0, _, _ = similarity_fields(xi, y, 0.0)
-    m = model(t, {"coulomb_friction": {"mu": float(np.tan(np.radians(25.0)))}}, t_max_s=5.0,
-              stop_kinetic_energy_fraction=0.0)
-    r = m.run(h0)
-    ha, ua, va = similarity_fields(xi, y, 5.0)
-    qa = ha * np.hypot(ua, va)
-    eh = np.linalg.norm(r.final_thickness_m - ha) / np.linalg.norm(ha)
-    ehu = np.linalg.norm(r.final_thickness_m * r.final_speed_mps - qa) / np.linalg.norm(qa)
-    centre = (r.final_thickness_m * xi).sum() / r.final_thickness_m.sum()
-    return eh, ehu, centre, (ha * xi).sum() / ha.sum()
+    """Relative L2 errors of h and h|u| at t = 5 s, and the simulated and exact centres of mass along x."""
+    rung = similarity_rung(dx)
+    return rung.error, rung.extra["error_hu"], rung.extra["centre_m"], rung.extra["centre_exact_m"]
 
 
 def test_similarity_solution_errors_fall_with_spacing():
