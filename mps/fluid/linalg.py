@@ -1,8 +1,10 @@
 r"""Sparse symmetric positive definite solves: numba CG with a Jacobi preconditioner, and CG
-preconditioned by a pyamg smoothed-aggregation hierarchy that is reused while it converges well.
+preconditioned by a smoothed-aggregation AMG hierarchy (:mod:`mps.fluid.amg`) that is reused while it
+converges well.
 
-The numba CG runs serially (deterministic sums, no thread start-up cost on small systems); pyamg
-and scipy are serial too, so solves are bitwise independent of the number of threads.
+The Jacobi CG runs serially (deterministic sums, no thread start-up cost on small systems); the AMG
+set-up, V-cycle and CG run thread-parallel with sums over fixed blocks, so every solve is bitwise
+independent of the number of threads.
 
 Conjugate gradients (Hestenes & Stiefel 1952), preconditioned:
 
@@ -23,6 +25,7 @@ import numpy as np
 from numba import njit
 
 from dem_terrains.errors import SimulationError
+from mps.fluid.amg import Hierarchy, amg_pcg
 
 
 @njit(cache=True)
@@ -123,7 +126,7 @@ class SolveStats:
 
 
 class SPDSolver:
-    """CG with Jacobi for small systems, CG + smoothed-aggregation AMG (pyamg) for large ones.
+    """CG with Jacobi for small systems, CG + smoothed-aggregation AMG (:mod:`mps.fluid.amg`) for large ones.
 
     The AMG hierarchy is built from the matrix of the step it is first needed and reused as the
     preconditioner of later matrices of the same size while the iteration count stays within
@@ -186,82 +189,14 @@ class SPDSolver:
         n = len(b)
         rebuilt = False
         if self._ml is None or self._ml_size != n or self._stale:
-            self._ml = _Hierarchy(indptr, indices, data, n)
+            self._ml = Hierarchy(indptr, indices, data, n)
             self._ml_size = n
             self._stale = False
             self.builds += 1
             rebuilt = True
-        it, res = _amg_pcg(self._ml, indptr, indices, data, b, x, self.tol, self.maxiter)
+        it, res = amg_pcg(self._ml.arrays(), indptr, indices, data, b, x, self.tol, self.maxiter)
         if rebuilt:
             self._ml_iterations = it
         elif it > self.reuse_factor * self._ml_iterations + 2:
             self._stale = True  # rebuilt at the next solve
         return SolveStats(int(it), float(res), "amg", rebuilt)
-
-
-#: prolongation smoothing of the aggregation hierarchy (pyamg's ``smooth`` argument)
-SMOOTH = ("energy", {"degree": 1})
-
-
-class _Hierarchy:
-    """A pyamg smoothed-aggregation hierarchy applied as one symmetric V-cycle (own loop: the
-    Python overhead of ``aspreconditioner`` doubled the cost of a cycle)."""
-
-    def __init__(self, indptr, indices, data, n):
-        # lazy for start-up speed: pyamg, scipy load only when this runs
-        import pyamg
-        import scipy.sparse as sp
-
-        matrix = sp.csr_matrix((data.copy(), indices.copy(), indptr.copy()), shape=(n, n))
-        ml = pyamg.smoothed_aggregation_solver(matrix, symmetry="symmetric", max_coarse=500,
-                                               smooth=SMOOTH)
-        self.levels = ml.levels
-        self.coarse = np.linalg.pinv(ml.levels[-1].A.toarray())
-
-    def apply(self, b: np.ndarray, level: int = 0) -> np.ndarray:
-        # lazy for start-up speed: pyamg loads only when this runs
-        from pyamg.relaxation.relaxation import gauss_seidel
-
-        if level == len(self.levels) - 1:
-            return self.coarse @ b
-        lv = self.levels[level]
-        x = np.zeros_like(b)
-        gauss_seidel(lv.A, x, b, iterations=1, sweep="symmetric")
-        x += lv.P @ self.apply(lv.R @ (b - lv.A @ x), level + 1)
-        gauss_seidel(lv.A, x, b, iterations=1, sweep="symmetric")
-        return x
-
-
-def _amg_pcg(ml: _Hierarchy, indptr, indices, data, b, x, tol: float, maxiter: int):
-    """CG preconditioned by one V-cycle of ``ml`` (which may come from an earlier matrix)."""
-    bnorm = np.sqrt(dot(b, b))
-    if bnorm == 0.0:
-        x[:] = 0.0
-        return 0, 0.0
-    ap = np.empty_like(b)
-    spmv(indptr, indices, data, x, ap)
-    r = b - ap
-    rnorm = np.sqrt(dot(r, r))
-    z = ml.apply(r)
-    p = z.copy()
-    rz = dot(r, z)
-    it = 0
-    while rnorm > tol * bnorm and it < maxiter:
-        spmv(indptr, indices, data, p, ap)
-        pap = dot(p, ap)
-        if pap <= 0.0:
-            break
-        alpha = rz / pap
-        x += alpha * p
-        r -= alpha * ap
-        rnorm = np.sqrt(dot(r, r))
-        it += 1
-        if rnorm <= tol * bnorm:
-            break
-        z = ml.apply(r)
-        rz_new = dot(r, z)
-        p *= rz_new / rz
-        p += z
-        rz = rz_new
-    spmv(indptr, indices, data, x, ap)
-    return it, float(np.sqrt(dot(b - ap, b - ap)) / bnorm)
