@@ -297,16 +297,20 @@ def _dense(indptr, indices, data, n):
 
 
 def coarse_inverse(indptr, indices, data, n) -> np.ndarray:
-    """Dense inverse of the coarsest matrix (symmetrised); a pseudo-inverse when it is not positive
-    definite (e.g. a pure Neumann problem)."""
+    """Dense inverse of the coarsest matrix (symmetrised) from its Cholesky factor (LAPACK ``potrf``,
+    ``potri``); a pseudo-inverse when it is not positive definite (e.g. a pure Neumann problem)."""
+    # lazy for start-up speed: scipy.linalg loads only when a hierarchy is built
+    from scipy.linalg import lapack
+
     dense = _dense(indptr, indices, data, n)
     dense = 0.5 * (dense + dense.T)
-    try:
-        lower = np.linalg.cholesky(dense)
-        inv_lower = np.linalg.inv(lower)
-        return np.ascontiguousarray(inv_lower.T @ inv_lower)
-    except np.linalg.LinAlgError:
+    factor, info = lapack.dpotrf(dense, lower=1)
+    if info == 0:
+        inverse, info = lapack.dpotri(factor, lower=1)
+    if info != 0:
         return np.ascontiguousarray(np.linalg.pinv(dense, hermitian=True))
+    lower = np.tril(inverse)
+    return np.ascontiguousarray(lower + np.tril(inverse, -1).T)
 
 
 @njit(cache=True)

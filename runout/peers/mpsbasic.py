@@ -290,7 +290,7 @@ def _own_row(k: int, threads: int, runs: list[dict], peer: list[dict] | None) ->
 def _measure(options, with_peer: bool) -> list[dict]:
     exe = binary(options) if with_peer else None
     sizes = _sizes(options)
-    # loads the compiled kernels (numba cache; the AMG ones too) and pyamg before any timing
+    # loads the compiled kernels (numba cache; the AMG ones too) before any timing
     run_runout(1, 2, 1, {"numerics.solver": "amg"})
     rows = []
     with tempfile.TemporaryDirectory(prefix="runout-mpsbasic-") as tmp:
