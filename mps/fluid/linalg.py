@@ -19,6 +19,7 @@ stopped when :math:`\|r_k\| \le \mathrm{tol}\,\|b\|`.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -160,6 +161,8 @@ class SPDSolver:
         self._ml_iterations = 0
         self._stale = False
         self.builds = 0
+        #: wall seconds spent building AMG hierarchies (for the benchmarks)
+        self.setup_seconds = 0.0
 
     def reset(self) -> None:
         """Forget the AMG hierarchy (rebuilt at the next AMG solve)."""
@@ -189,7 +192,9 @@ class SPDSolver:
         n = len(b)
         rebuilt = False
         if self._ml is None or self._ml_size != n or self._stale:
+            start = time.perf_counter()
             self._ml = Hierarchy(indptr, indices, data, n)
+            self.setup_seconds += time.perf_counter() - start
             self._ml_size = n
             self._stale = False
             self.builds += 1

@@ -212,6 +212,8 @@ def run_runout(k: int, steps: int, threads: int, extra: dict | None = None) -> d
     return {"steps": steps, "loop_wall_s": wall, "cpu_s": cpu, "setup_s": setup, "particles": len(sim.particles),
             "fluid_particles": sim.n_fluid, "threads": sim.threads(),
             "pressure_share": sim.runner.seconds.get("pressure", 0.0) / sim.step_seconds,
+            "amg_setup_share": getattr(getattr(sim.runner.get("pressure"), "solver", None), "setup_seconds", 0.0)
+            / sim.step_seconds,
             "pressure_iterations": iterations / steps}
 
 
@@ -271,10 +273,12 @@ def _own_row(k: int, threads: int, runs: list[dict], peer: list[dict] | None) ->
            "runout_cpu_ms_per_step": 1e3 * _median(runs, "cpu_s") / r["steps"],
            "pressure_share": _median(runs, "pressure_share"),
            "pressure_iterations": _median(runs, "pressure_iterations"),
+           "amg_setup_share": _median(runs, "amg_setup_share"),
            "fluid_particles": r["fluid_particles"], "steps": r["steps"], "dt_s": DT_STOCK / k,
            "load": _median(runs, "load"), "peer": float("nan"), "ratio": float("nan")}
-    note = (f"pressure {100 * row['pressure_share']:.0f} % of the step, {row['pressure_iterations']:.1f} "
-            f"iterations; runout cpu {row['runout_cpu_ms_per_step']:.3g} ms/step")
+    note = (f"pressure {100 * row['pressure_share']:.0f} % of the step (AMG set-up "
+            f"{100 * row['amg_setup_share']:.0f} %), {row['pressure_iterations']:.1f} iterations; runout cpu "
+            f"{row['runout_cpu_ms_per_step']:.3g} ms/step")
     if peer:
         p = peer[0]
         row["peer"] = 1e3 * _median(peer, "loop_wall_s") / p["steps"]
