@@ -14,7 +14,9 @@ loop's wall time per step (MPS-Basic's own ``ave`` s/step times its steps; runou
 ``Simulation.step``) and the CPU time (MPS-Basic: the whole process from ``wait4``).
 
 The binary comes from ``--mpsbasic PATH`` or the environment variable ``RUNOUT_MPSBASIC`` (the product
-holds no machine paths); how to build it: benchmarks/README.md. Peer interface (issue 15):
+holds no machine paths); how to build it: benchmarks/README.md. The 3-D rows run the same tank
+:data:`DEPTH_3D` deep with the column across the whole depth (MPS-Basic with ``dim: 3``, its walls
+closing the two sides as the others; runout with ``case.dimension = 3``). Peer interface (issue 15):
 :data:`NAME`, :func:`available`, :func:`side_by_side`, :func:`own_figures`.
 """
 
@@ -39,6 +41,10 @@ DT_STOCK = 1e-3
 #: refinements k (l0 = L0_STOCK / k) and steps per run: full and quick
 SIZES = {2: 100, 4: 50, 8: 20, 16: 8}
 QUICK_SIZES = {1: 100, 2: 50}
+#: the 3-D dam break: tank depth (m) across the flow, the column filling it; refinements and steps
+DEPTH_3D = 0.25
+SIZES_3D = {1: 10, 2: 4}
+QUICK_SIZES_3D = {1: 4}
 THREADS = (1, 2)
 REPEATS = 3
 #: particle types of MPS-Basic's ``.prof`` (``ParticleType``)
@@ -63,62 +69,71 @@ def available(options) -> str | None:
     return None
 
 
-def dam_break_particles(l0: float) -> list[tuple[int, float, float]]:
-    """``(type, x, y)`` of MPS-Basic's dam break at spacing ``l0`` in its generator's order.
+def dam_break_particles(l0: float, depth: float | None = None) -> list[tuple]:
+    """``(type, x, y)`` (2-D) or ``(type, x, y, z)`` (3-D: ``depth`` across the tank) of MPS-Basic's dam
+    break at spacing ``l0``, in its generator's order.
 
-    Lattice points ``(i l0, j l0)`` for ``i, j`` from 4 cells outside the tank: dummy walls within 4 l0
-    of the tank (up to y = 0.6), walls within 2 l0 (and the top 2 l0 of the outer columns), nothing in
-    the tank [0, 1] x [0, 0.6] except the fluid column [0, 0.25] x [0, 0.5]; bounds widened by 0.01 l0.
+    Lattice points ``(i l0, j l0[, m l0])`` for ``i, j, m`` from 4 cells outside the tank: dummy walls
+    within 4 l0 of the tank (up to y = 0.6), walls within 2 l0 (and the top 2 l0 of the outer columns),
+    nothing in the tank [0, 1] x [0, 0.6] (x [0, depth]) except the fluid column [0, 0.25] x [0, 0.5]
+    (x [0, depth]); bounds widened by 0.01 l0. The 3-D walls close the two sides across the tank the
+    same way (MPS-Basic's generator is 2-D only; this extends it along z).
     """
     eps = 0.01 * l0
+    dims = 2 if depth is None else 3
 
-    def inside(x, y, xr, yr):
-        return xr[0] - eps < x < xr[1] + eps and yr[0] - eps < y < yr[1] + eps
+    def inside(p, lo, hi):
+        return all(lo[a] - eps < p[a] < hi[a] + eps for a in range(dims))
 
+    far = 0.0 if depth is None else depth
     out = []
     for ix in range(round(0.0 / l0) - 4, round(1.0 / l0) + 4 + 1):
         for iy in range(round(0.0 / l0) - 4, round(0.6 / l0) + 4 + 1):
-            x, y = ix * l0, iy * l0
-            kind = 0
-            if inside(x, y, (-4 * l0, 1 + 4 * l0), (-4 * l0, 0.6)):
-                kind = DUMMY
-            if inside(x, y, (-2 * l0, 1 + 2 * l0), (-2 * l0, 0.6)):
-                kind = WALL
-            if inside(x, y, (-4 * l0, 1 + 4 * l0), (0.6 - 2 * l0, 0.6)):
-                kind = WALL
-            if inside(x, y, (0.0, 1.0), (0.0, 0.6)):
+            for iz in ([0] if depth is None else range(-4, round(depth / l0) + 4 + 1)):
+                p = (ix * l0, iy * l0, iz * l0)
                 kind = 0
-            if inside(x, y, (0.0, 0.25), (0.0, 0.5)):
-                kind = FLUID
-            if kind:
-                out.append((kind, x, y))
+                if inside(p, (-4 * l0, -4 * l0, -4 * l0), (1 + 4 * l0, 0.6, far + 4 * l0)):
+                    kind = DUMMY
+                if inside(p, (-2 * l0, -2 * l0, -2 * l0), (1 + 2 * l0, 0.6, far + 2 * l0)):
+                    kind = WALL
+                if inside(p, (-4 * l0, 0.6 - 2 * l0, -4 * l0), (1 + 4 * l0, 0.6, far + 4 * l0)):
+                    kind = WALL
+                if inside(p, (0.0, 0.0, 0.0), (1.0, 0.6, far)):
+                    kind = 0
+                if inside(p, (0.0, 0.0, 0.0), (0.25, 0.5, far)):
+                    kind = FLUID
+                if kind:
+                    out.append((kind, *p[:dims]))
     return out
 
 
-def write_prof(path: Path, l0: float) -> dict:
-    """Write the ``.prof`` particle file of the dam break; return the counts by type."""
-    parts = dam_break_particles(l0)
-    lines = ["0", str(len(parts))] + [f"{k} {x:g} {y:g} 0 0 0 0" for k, x, y in parts]
+def write_prof(path: Path, l0: float, depth: float | None = None) -> dict:
+    """Write the ``.prof`` particle file of the dam break (3-D with ``depth``); return the counts by type."""
+    parts = dam_break_particles(l0, depth)
+    lines = ["0", str(len(parts))] + [f"{p[0]} {p[1]:g} {p[2]:g} {p[3] if len(p) > 3 else 0:g} 0 0 0" for p in parts]
     Path(path).write_text("\n".join(lines) + "\n")
     counts = {"fluid": 0, "wall": 0, "dummy": 0}
-    for k, _, _ in parts:
-        counts[{FLUID: "fluid", WALL: "wall", DUMMY: "dummy"}[k]] += 1
+    for p in parts:
+        counts[{FLUID: "fluid", WALL: "wall", DUMMY: "dummy"}[p[0]]] += 1
     counts["total"] = len(parts)
     return counts
 
 
-def write_settings(path: Path, l0: float, dt: float, steps: int, prof: str = "input.prof") -> None:
-    """MPS-Basic's stock ``settings.yml`` with ``l0``, ``dt``, an end time of ``steps`` steps, output off."""
+def write_settings(path: Path, l0: float, dt: float, steps: int, prof: str = "input.prof",
+                   depth: float | None = None) -> None:
+    """MPS-Basic's stock ``settings.yml`` with ``l0``, ``dt``, an end time of ``steps`` steps, output off
+    (3-D with ``depth``: ``dim: 3`` and the domain widened across the tank)."""
     end = (steps - 0.5) * dt  # the code steps while t < endTime, t accumulated in floating point
-    Path(path).write_text(f"""dim: 2
+    dim, z_lo, z_hi = (2, 0.0, 0.0) if depth is None else (3, -0.1, depth + 0.1)
+    Path(path).write_text(f"""dim: {dim}
 particleDistance: {l0!r}
 dt: {dt!r}
 endTime: {end!r}
 outputPeriod: 1000.0
 cflCondition: 0.3
 numPhysicalCores: 1
-domainMin: [-0.1, -0.1, 0.0]
-domainMax: [1.1, 2.0, 0.0]
+domainMin: [-0.1, -0.1, {z_lo!r}]
+domainMax: [1.1, 2.0, {z_hi!r}]
 defaultDensity: 1000.0
 kinematicViscosity: 1.0e-06
 xyz-input: true
@@ -159,14 +174,14 @@ def parse_output(text: str) -> dict:
     return {"steps": steps, "t_s": float(last.group(2)), "loop_wall_s": float(last.group(3)) * steps}
 
 
-def run_peer(exe: str, k: int, steps: int, threads: int, work: Path) -> dict:
-    """One MPS-Basic run of the dam break at l0 = L0_STOCK / k; wall and CPU figures."""
+def run_peer(exe: str, k: int, steps: int, threads: int, work: Path, depth: float | None = None) -> dict:
+    """One MPS-Basic run of the dam break at l0 = L0_STOCK / k (3-D with ``depth``); wall and CPU figures."""
     l0, dt = L0_STOCK / k, DT_STOCK / k
-    case = work / f"k{k}"
+    case = work / (f"k{k}" if depth is None else f"k{k}-3d")
     shutil.rmtree(case / "out", ignore_errors=True)  # MPS-Basic refuses an output folder with a settings.yml
     (case / "out").mkdir(parents=True)
-    counts = write_prof(case / "input.prof", l0)
-    write_settings(case / "settings.yml", l0, dt, steps)
+    counts = write_prof(case / "input.prof", l0, depth)
+    write_settings(case / "settings.yml", l0, dt, steps, depth=depth)
     env = {**os.environ, "OMP_NUM_THREADS": str(threads)}
     with open(case / "stdout.txt", "w") as out, open(case / "stderr.txt", "w") as err:
         start = time.perf_counter()
@@ -184,23 +199,25 @@ def run_peer(exe: str, k: int, steps: int, threads: int, work: Path) -> dict:
     return figures
 
 
-def _scene_values(k: int) -> dict:
+def _scene_values(k: int, depth: float | None = None) -> dict:
     l0, dt = L0_STOCK / k, DT_STOCK / k
-    return {"output.figures": False, "output.frames": False, "output.snapshots": 0,
+    shape = {} if depth is None else {"case.dimension": 3, "case.tank_depth_m": depth}
+    return {**shape, "output.figures": False, "output.frames": False, "output.snapshots": 0,
             "case.column_width_m": 0.25, "case.column_height_m": 0.5, "case.tank_length_m": 1.0,
             "case.tank_height_m": 0.6, "fluid.viscosity_pa_s": 1.0e-3, "numerics.l0_m": l0,
             "numerics.dt_max_s": dt, "numerics.t_end_s": 10.0}
 
 
-def run_runout(k: int, steps: int, threads: int, extra: dict | None = None) -> dict:
-    """runout's MPS dam break on the same geometry: the time loop of ``steps`` steps from rest
-    (``extra``: further scene values)."""
+def run_runout(k: int, steps: int, threads: int, extra: dict | None = None, depth: float | None = None) -> dict:
+    """runout's MPS dam break on the same geometry (3-D with ``depth``): the time loop of ``steps`` steps
+    from rest (``extra``: further scene values)."""
     # lazy: the solver (numba, scipy) loads only when a benchmark runs
     from runout.adapters.mps.build import build_simulation
     from runout.scene.load import load_scene
 
     start = time.perf_counter()
-    scene = load_scene("dam_break").with_values({**_scene_values(k), "numerics.threads": threads, **(extra or {})})
+    scene = load_scene("dam_break").with_values({**_scene_values(k, depth), "numerics.threads": threads,
+                                                 **(extra or {})})
     sim, _ = build_simulation(scene)
     setup = time.perf_counter() - start
     iterations = 0
@@ -261,14 +278,20 @@ def _sizes(options) -> dict:
     return QUICK_SIZES if getattr(options, "quick", False) else SIZES
 
 
+def _sizes_3d(options) -> dict:
+    return QUICK_SIZES_3D if getattr(options, "quick", False) else SIZES_3D
+
+
 def _load() -> float:
     return os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
 
 
-def _own_row(k: int, threads: int, runs: list[dict], peer: list[dict] | None) -> dict:
+def _own_row(k: int, threads: int, runs: list[dict], peer: list[dict] | None, depth: float | None = None) -> dict:
     r = runs[0]
     ms = 1e3 * _median(runs, "loop_wall_s") / r["steps"]
-    row = {"case": "MPS dam break 2-D", "setup": f"l0 = {L0_STOCK / k:g} m, {r['particles']} particles",
+    across = "" if depth is None else f", {depth:g} m deep"
+    row = {"case": f"MPS dam break {'2' if depth is None else '3'}-D",
+           "setup": f"l0 = {L0_STOCK / k:g} m{across}, {r['particles']} particles",
            "threads": threads, "unit": "ms/step (wall)", "runout": ms,
            "runout_cpu_ms_per_step": 1e3 * _median(runs, "cpu_s") / r["steps"],
            "pressure_share": _median(runs, "pressure_share"),
@@ -298,14 +321,16 @@ def _measure(options, with_peer: bool) -> list[dict]:
     run_runout(1, 2, 1, {"numerics.solver": "amg"})
     rows = []
     with tempfile.TemporaryDirectory(prefix="runout-mpsbasic-") as tmp:
-        for k, steps in sizes.items():
+        cases = [(k, steps, None) for k, steps in sizes.items()]
+        cases += [(k, steps, DEPTH_3D) for k, steps in _sizes_3d(options).items()]
+        for k, steps, depth in cases:
             for threads in THREADS:
                 ours, theirs = [], []
                 for _ in range(REPEATS):  # interleaved: one of ours, one of theirs
-                    ours.append({**run_runout(k, steps, threads), "load": _load()})
+                    ours.append({**run_runout(k, steps, threads, depth=depth), "load": _load()})
                     if exe is not None:
-                        theirs.append(run_peer(exe, k, steps, threads, Path(tmp)))
-                rows.append(_own_row(k, threads, ours, theirs))
+                        theirs.append(run_peer(exe, k, steps, threads, Path(tmp), depth))
+                rows.append(_own_row(k, threads, ours, theirs, depth))
                 print(_progress(rows[-1]), flush=True)
     start = startup_seconds()
     rows.append({"case": "start-up (fresh process)", "setup": "imports + build, l0 = 0.025 m", "threads": 1,

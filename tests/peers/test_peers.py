@@ -60,6 +60,18 @@ def test_dam_break_set_up_has_mps_basic_stock_counts(tmp_path):
     assert "endTime: 0.01975\n" in text  # (40 - 0.5) dt: exactly 40 steps of t += dt
 
 
+def test_three_dimensional_dam_break_closes_the_tank_across_its_depth(tmp_path):
+    counts = mpsbasic.write_prof(tmp_path / "input.prof", mpsbasic.L0_STOCK, 0.25)
+    assert counts["fluid"] == 11 * 21 * 11  # the 2-D column's lattice points on 11 planes across the depth
+    # walls and dummies: the 2-D ones on every plane across the tank, plus the two side walls
+    assert counts["wall"] + counts["dummy"] == counts["total"] - counts["fluid"] > 15 * (627 - 231)
+    z = [float(line.split()[3]) for line in (tmp_path / "input.prof").read_text().splitlines()[2:]]
+    assert min(z) == pytest.approx(-0.1) and max(z) == pytest.approx(0.35)
+    mpsbasic.write_settings(tmp_path / "settings.yml", 0.025, 1e-3, 10, depth=0.25)
+    text = (tmp_path / "settings.yml").read_text()
+    assert text.startswith("dim: 3\n") and "domainMax: [1.1, 2.0, 0.35]" in text
+
+
 def test_parse_output_takes_the_last_step_line():
     figures = mpsbasic.parse_output(SAMPLE_STDOUT)
     assert figures["steps"] == 2 and figures["t_s"] == pytest.approx(0.002)
