@@ -26,7 +26,6 @@ import numpy as np
 from numba import njit
 
 from dem_terrains.errors import SimulationError
-from mps.fluid.amg import Hierarchy, amg_pcg
 
 
 @njit(cache=True)
@@ -189,6 +188,9 @@ class SPDSolver:
         return stats
 
     def _solve_amg(self, indptr, indices, data, b, x) -> SolveStats:
+        # lazy for start-up speed: the AMG kernels (25 numba functions) load only when a solve needs them
+        from mps.fluid.amg import Hierarchy, amg_pcg
+
         n = len(b)
         rebuilt = False
         if self._ml is None or self._ml_size != n or self._stale:
