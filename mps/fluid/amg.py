@@ -44,6 +44,8 @@ CHUNK = 1024
 GS_BLOCK = 1024
 #: levels with fewer rows than this run their loops serially (a parallel region costs more)
 PARALLEL_ROWS = 1024
+#: a dense coarsest level from this many rows is applied in parallel (n^2 work)
+DENSE_PARALLEL_ROWS = 128
 #: symmetric smoothing sweeps on each side of the coarse correction on the levels below the finest
 #: (they are about 1/30 of its size each; more sweeps there make up for their inexact coarse solve)
 COARSE_SWEEPS = 8
@@ -578,7 +580,7 @@ def vcycle(h, r, z, xw, bw, tw, part):
         b = r if lev == 0 else bw[v0:v1]
         par = n[lev] >= PARALLEL_ROWS
         if lev == nlev - 1 and coarse.shape[0] == n[lev]:
-            _dense_apply(coarse, b, x, par)
+            _dense_apply(coarse, b, x, n[lev] >= DENSE_PARALLEL_ROWS)
             if nlev == 1:
                 return chunk_dot(r, z)
             break
@@ -592,7 +594,7 @@ def vcycle(h, r, z, xw, bw, tw, part):
             break
         v2 = vec[lev + 2]
         _restrict(r_ptr[r_row[lev]:r_row[lev + 1]], r_ind, r_val, q_ptr[q_row[lev]:q_row[lev + 1]], q_ind, q_val,
-                  b, x, bw[v1:v2], xw[v1:v2], n[lev + 1] >= PARALLEL_ROWS)
+                  b, x, bw[v1:v2], xw[v1:v2], par)  # its work grows with the fine level
     dot = 0.0
     for lev in range(nlev - 2, -1, -1):
         v0, v1 = vec[lev], vec[lev + 1]

@@ -41,19 +41,18 @@ def free_surface(n, count, n0, count0, beta, beta_count, nrows, out):
 
 @njit(cache=True, parallel=True)
 def _ppe_counts(x, kind, surface, indptr, indices, re, per, box, nunk, counts):
+    # no ``continue`` at the top of the prange body: numba's parallel loop then ran 1.5x instead of 1.8x
+    # faster on 2 threads
     re2 = re * re
     for i in prange(nunk):
-        if surface[i]:
-            counts[i] = 1
-            continue
         c = 1
-        for s in range(indptr[i], indptr[i + 1]):
-            j = indices[s]
-            if j >= nunk or surface[j]:
-                continue
-            r0, r1, r2, rr = pair(x, i, j, per, box)
-            if rr < re2:
-                c += 1
+        if not surface[i]:
+            for s in range(indptr[i], indptr[i + 1]):
+                j = indices[s]
+                if j < nunk and not surface[j]:
+                    r0, r1, r2, rr = pair(x, i, j, per, box)
+                    if rr < re2:
+                        c += 1
         counts[i] = c
 
 
@@ -63,30 +62,26 @@ def _ppe_fill(x, kind, surface, indptr, indices, re, coef, diag_extra, surface_d
     re2 = re * re
     for i in prange(nunk):
         k = rowptr[i]
-        if surface[i]:
-            cols[k] = i
-            vals[k] = surface_diag
-            continue
-        diag_pos = k
-        k += 1
-        diag = diag_extra
-        for s in range(indptr[i], indptr[i + 1]):
-            j = indices[s]
-            if kind[j] == DUMMY:
-                continue
-            r0, r1, r2, rr = pair(x, i, j, per, box)
-            if rr < re2:
-                a = coef * weight(np.sqrt(rr), re)
-                diag += a
-                if j < nunk and not surface[j]:
-                    cols[k] = j
-                    vals[k] = -a
-                    k += 1
-        cols[diag_pos] = i
-        vals[diag_pos] = diag
+        diag = surface_diag
+        if not surface[i]:
+            k += 1
+            diag = diag_extra
+            for s in range(indptr[i], indptr[i + 1]):
+                j = indices[s]
+                if kind[j] != DUMMY:
+                    r0, r1, r2, rr = pair(x, i, j, per, box)
+                    if rr < re2:
+                        a = coef * weight(np.sqrt(rr), re)
+                        diag += a
+                        if j < nunk and not surface[j]:
+                            cols[k] = j
+                            vals[k] = -a
+                            k += 1
+        cols[rowptr[i]] = i
+        vals[rowptr[i]] = diag
 
 
-def assemble_ppe(x, kind, surface, indptr, indices, re, coef, diag_extra, per, box, nunk):
+def assemble_ppe(x, kind, surface, indptr, indices, re, coef, diag_extra, per, box, nunk, workspace=None):
     """CSR arrays of the SPD pressure matrix.
 
     Parameters
@@ -97,22 +92,38 @@ def assemble_ppe(x, kind, surface, indptr, indices, re, coef, diag_extra, per, b
         :math:`\\alpha/\\Delta t^2`.
     nunk : int
         Number of unknowns (fluid + wall particles, which come first).
+    workspace : dict, optional
+        Arrays kept between calls (the caller's): the matrix is written into them where they are large
+        enough, so a step does not allocate (and fault in) fresh megabytes; the returned arrays are then
+        views of them, valid until the next call.
 
     Returns
     -------
     rowptr, cols, vals : ndarrays
     """
-    counts = np.empty(nunk, dtype=np.int64)
+    ws = {} if workspace is None else workspace
+    counts = _buffer(ws, "counts", nunk, np.int64)
     _ppe_counts(x, kind, surface, indptr, indices, re, per, box, nunk, counts)
-    rowptr = np.zeros(nunk + 1, dtype=np.int64)
+    rowptr = _buffer(ws, "rowptr", nunk + 1, np.int64)
+    rowptr[0] = 0
     np.cumsum(counts, out=rowptr[1:])
-    cols = np.empty(rowptr[-1], dtype=np.int64)
-    vals = np.empty(rowptr[-1], dtype=np.float64)
+    cols = _buffer(ws, "cols", rowptr[-1], np.int64)
+    vals = _buffer(ws, "vals", rowptr[-1], np.float64)
     # typical diagonal keeps the identity rows of the surface on the scale of the rest
     surface_diag = max(diag_extra, coef)
     _ppe_fill(x, kind, surface, indptr, indices, re, coef, diag_extra, surface_diag, per, box, nunk,
               rowptr, cols, vals)
     return rowptr, cols, vals
+
+
+def _buffer(workspace: dict, name: str, size: int, dtype) -> np.ndarray:
+    """The first ``size`` entries of ``workspace[name]``, reallocated 25 % larger when too small."""
+    size = int(size)
+    array = workspace.get(name)
+    if array is None or len(array) < size:
+        array = np.empty(size + size // 4 + 16, dtype=dtype)
+        workspace[name] = array
+    return array[:size]
 
 
 @njit(cache=True, parallel=True)

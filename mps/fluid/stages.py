@@ -234,6 +234,7 @@ class PressureStage(Stage):
         self.clamp = bool(clamp)
         self.solver = solver
         self.omega = float(viscous_coupling)
+        self.workspace: dict = {}  # the matrix arrays, reused from step to step
 
     def reset(self):
         self.solver.reset()
@@ -248,7 +249,7 @@ class PressureStage(Stage):
         rhs = np.empty(nu)
         ppe.baseline_rhs(sim.n_star, k.n0, self.gamma, dt, surface, nu, rhs)
         rowptr, cols, vals = ppe.assemble_ppe(p.x, p.kind, surface, sim.nlist.indptr, sim.nlist.indices,
-                                              k.re_lap, coef, diag_extra, c.per, c.box, nu)
+                                              k.re_lap, coef, diag_extra, c.per, c.box, nu, self.workspace)
         sol = np.where(surface[:nu], 0.0, p.p[:nu] - p.p_visc[:nu])
         stats = self.solver.solve(rowptr, cols, vals, rhs, sol)
         if self.clamp:
