@@ -44,6 +44,10 @@ CHUNK = 1024
 GS_BLOCK = 1024
 #: levels with fewer rows than this run their loops serially (a parallel region costs more)
 PARALLEL_ROWS = 1024
+#: vector updates and dot products (a few flops a row) run in parallel from this many rows; below it
+#: waking the second thread costs more than the loop (p = z + beta p on 1.4e4 rows: 6 us on one
+#: thread, 18 us on two)
+VECTOR_PARALLEL = 65536
 #: a dense coarsest level from this many rows is applied in parallel (n^2 work)
 DENSE_PARALLEL_ROWS = 128
 #: symmetric smoothing sweeps on each side of the coarse correction on the levels below the finest
@@ -612,17 +616,27 @@ def vcycle(h, r, z, xw, bw, tw, part):
 
 
 # --- CG ----------------------------------------------------------------------------------------------
+@njit(cache=True, inline="always")
+def _dot_chunk(a, b, lo, hi):
+    s = 0.0
+    for i in range(lo, hi):
+        s += a[i] * b[i]
+    return s
+
+
 @njit(cache=True, parallel=True)
 def chunk_dot(a, b):
-    """:math:`a\\cdot b` as the in-order sum of per-chunk sums of :data:`CHUNK` rows."""
+    """:math:`a\\cdot b` as the in-order sum of per-chunk sums of :data:`CHUNK` rows (in one thread below
+    :data:`VECTOR_PARALLEL` rows)."""
     n = a.shape[0]
     nc = (n + CHUNK - 1) // CHUNK
     part = np.empty(nc)
-    for c in prange(nc):
-        s = 0.0
-        for i in range(c * CHUNK, min(n, (c + 1) * CHUNK)):
-            s += a[i] * b[i]
-        part[c] = s
+    if n >= VECTOR_PARALLEL:
+        for c in prange(nc):
+            part[c] = _dot_chunk(a, b, c * CHUNK, min(n, (c + 1) * CHUNK))
+    else:
+        for c in range(nc):
+            part[c] = _dot_chunk(a, b, c * CHUNK, min(n, (c + 1) * CHUNK))
     total = 0.0
     for c in range(nc):
         total += part[c]
@@ -669,18 +683,28 @@ def _residual_norm2(indptr, indices, data, x, b, r, part):
     return total
 
 
+@njit(cache=True, inline="always")
+def _update_chunk(x, p, r, ap, alpha, lo, hi):
+    s = 0.0
+    for i in range(lo, hi):
+        x[i] += alpha * p[i]
+        r[i] -= alpha * ap[i]
+        s += r[i] * r[i]
+    return s
+
+
 @njit(cache=True, parallel=True)
 def _update(x, p, r, ap, alpha, part):
-    """``x += alpha p``, ``r -= alpha A p``; return :math:`r\\cdot r`."""
+    """``x += alpha p``, ``r -= alpha A p``; return :math:`r\\cdot r` (chunked sums; in one thread below
+    :data:`VECTOR_PARALLEL` rows, where waking a second thread costs more than the loop)."""
     n = x.shape[0]
     nc = (n + CHUNK - 1) // CHUNK
-    for c in prange(nc):
-        s = 0.0
-        for i in range(c * CHUNK, min(n, (c + 1) * CHUNK)):
-            x[i] += alpha * p[i]
-            r[i] -= alpha * ap[i]
-            s += r[i] * r[i]
-        part[c] = s
+    if n >= VECTOR_PARALLEL:
+        for c in prange(nc):
+            part[c] = _update_chunk(x, p, r, ap, alpha, c * CHUNK, min(n, (c + 1) * CHUNK))
+    else:
+        for c in range(nc):
+            part[c] = _update_chunk(x, p, r, ap, alpha, c * CHUNK, min(n, (c + 1) * CHUNK))
     total = 0.0
     for c in range(nc):
         total += part[c]
@@ -689,8 +713,13 @@ def _update(x, p, r, ap, alpha, part):
 
 @njit(cache=True, parallel=True)
 def _direction(p, z, beta):
-    for i in prange(p.shape[0]):
-        p[i] = z[i] + beta * p[i]
+    """``p = z + beta p`` (in one thread below :data:`VECTOR_PARALLEL` rows)."""
+    if p.shape[0] >= VECTOR_PARALLEL:
+        for i in prange(p.shape[0]):
+            p[i] = z[i] + beta * p[i]
+    else:
+        for i in range(p.shape[0]):
+            p[i] = z[i] + beta * p[i]
 
 
 @njit(cache=True)
