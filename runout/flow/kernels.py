@@ -26,8 +26,8 @@ which keeps the full bed step under a thin layer) and Audusse's second-order cen
 wall cells; the held part of the free-surface jump at a face between two cells at rest goes into an
 apparent topography (Bouchut 2004, *Nonlinear stability of finite volume methods for hyperbolic
 conservation laws*, §4; Mangeney-Castelnau et al. 2003, JGR 108(B11) 2527), so that Coulomb friction
-holds a pile at rest to round-off. Friction and drag act semi-implicitly on the speed along the surface:
-|U| ← max(0, |U| - dt a) / (1 + dt b |U|), which can stop a cell but never reverses it.
+holds a pile at rest to round-off. Friction and drag act implicitly on the speed along the surface:
+|U| ← s_c - dt b |U|², s_c = max(0, |U| - dt a), which can stop a cell but never reverses it.
 """
 
 from __future__ import annotations
@@ -43,6 +43,9 @@ P_G, P_RHO, P_LAW, P_MU, P_XI, P_TAU0, P_RS0, P_KAPPA, P_RLEN, P_BCONST, P_CURV,
 LAW_COULOMB, LAW_VOELLMY, LAW_SAMOSAT = 0, 1, 2
 #: below this D (m) velocities are desingularised (thin fronts)
 THIN_M = 1e-3
+#: face speeds (|u| + |v|, m/s) from which the bed enters as the terrain-following gravity g H M ∇z of the
+#: cells (weight 0 below FOLLOW_FROM: hydrostatic reconstruction; 1 from FOLLOW_FULL; linear between)
+FOLLOW_FROM, FOLLOW_FULL = 0.01, 0.1
 
 # -- geometry layers of ``geo`` (float64 array of shape (NGEO, nrows, ncols)) --------------------------
 G_Z, G_C2, G_COS, G_ZX, G_ZY, G_HXX, G_HXY, G_HYY, G_GXX, G_GYY, G_GXY, G_C2FX, G_GFX, G_SFX, G_C2FY, G_GFY, \
@@ -208,14 +211,30 @@ def _axis_slopes(D, ETA, U, V, wall, dry, theta, r, c, rm, cm, rp, cp):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _bed_source(dm, sd, se, eta, zm, kr, kl, inv_dx):
-    """Audusse's second-order centred bed source of one direction (per unit density, H units)."""
+def _follow_weight(ua, va, ub, vb):
+    """Weight of the terrain-following gravity at a face between cells moving at (ua, va), (ub, vb).
+
+    0 while both cells move slower than ``FOLLOW_FROM`` (the static balance of the hydrostatic
+    reconstruction holds states at rest to round-off), 1 from ``FOLLOW_FULL`` on, linear between.
+    """
+    s = max(abs(ua) + abs(va), abs(ub) + abs(vb))
+    return min(1.0, max(0.0, (s - FOLLOW_FROM) / (FOLLOW_FULL - FOLLOW_FROM)))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _bed_source(dm, sd, se, eta, zm, kr, kl, inv_dx, we, ww, gravity):
+    """Bed source of one direction (per unit density, H units), half-cell by half-cell.
+
+    Each half-cell blends Audusse's second-order centred bed term (weight 1 - w of its face) with the
+    terrain-following gravity of the cell, ``gravity`` / 2 = g M_nn H dz/dn / 2 (weight w); the term
+    -(kr - kl) D² / 2 (the face coefficients' difference) is common to both.
+    """
     a = dm + 0.5 * sd
     b = dm - 0.5 * sd
     za = eta + 0.5 * se - a
     zb = eta - 0.5 * se - b
-    return inv_dx * (kr * 0.5 * (a + dm) * (za - zm) + kl * 0.5 * (dm + b) * (zm - zb)
-                     - 0.5 * (kr - kl) * dm * dm)
+    return (inv_dx * ((1.0 - we) * kr * 0.5 * (a + dm) * (za - zm) + (1.0 - ww) * kl * 0.5 * (dm + b) * (zm - zb)
+                      - 0.5 * (kr - kl) * dm * dm) + 0.5 * (we + ww) * gravity)
 
 
 @njit(cache=True, error_model="numpy")
@@ -249,8 +268,21 @@ def _slopes_sources(H, D, ETA, U, V, geo, wall, lo, hi, dry, theta, inv_dx, S, S
                 continue
             zm = geo[G_Z, r, c]
             eta = ETA[r, c]
-            SRC[0, r, c] = _bed_source(dm, sdx, sex, eta, zm, geo[G_KE, r, c], geo[G_KW, r, c], inv_dx)
-            SRC[1, r, c] = _bed_source(dm, sdy, sey, eta, zm, geo[G_KN, r, c], geo[G_KS, r, c], inv_dx)
+            u0 = U[r, c]
+            v0 = V[r, c]
+            we = ww = wn = ws = _follow_weight(u0, v0, u0, v0)
+            if c < nc - 1 and not wall[r, c + 1]:
+                we = _follow_weight(u0, v0, U[r, c + 1], V[r, c + 1])
+            if c > 0 and not wall[r, c - 1]:
+                ww = _follow_weight(u0, v0, U[r, c - 1], V[r, c - 1])
+            if r < nr - 1 and not wall[r + 1, c]:
+                wn = _follow_weight(u0, v0, U[r + 1, c], V[r + 1, c])
+            if r > 0 and not wall[r - 1, c]:
+                ws = _follow_weight(u0, v0, U[r - 1, c], V[r - 1, c])
+            SRC[0, r, c] = _bed_source(dm, sdx, sex, eta, zm, geo[G_KE, r, c], geo[G_KW, r, c], inv_dx, we, ww,
+                                       geo[G_GXX, r, c] * h * geo[G_ZX, r, c])
+            SRC[1, r, c] = _bed_source(dm, sdy, sey, eta, zm, geo[G_KN, r, c], geo[G_KS, r, c], inv_dx, wn, ws,
+                                       geo[G_GYY, r, c] * h * geo[G_ZY, r, c])
             gxy = geo[G_GXY, r, c]
             if gxy != 0.0:
                 ex = _eta_difference(ETA, wall, H, r, c, 0, nr, nc) * inv_dx
@@ -305,6 +337,27 @@ def _face(dl, el, ul, vl, dr, er, ur, vr, gf, inv, hold, dmax, dry):
     k = 0.5 * gf * inv
     # bed force between each cell's face value and the face bed: k (D + D*) / 2 (z* - z)
     return f0 * inv, f1 * inv, f2 * inv, k * (dl + dls) * (zs - zl), k * (dr + drs) * (zs - zr)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _blended_face(dl, el, ul, vl, dr, er, ur, vr, gf, inv, hold, dmax, dry, w):
+    """:func:`_face` (hydrostatic reconstruction, weight 1 - w) blended with the face problem of the
+    terrain-following form (weight w): HLL on the reconstructed D alone, no bed step, no bed force (the
+    bed acts through the cells' gravity, :func:`_bed_source`)."""
+    if w <= 0.0:
+        return _face(dl, el, ul, vl, dr, er, ur, vr, gf, inv, hold, dmax, dry)
+    if dl <= dry:
+        ul = 0.0
+        vl = 0.0
+    if dr <= dry:
+        ur = 0.0
+        vr = 0.0
+    f0, f1, f2 = _hll(max(dl, 0.0), ul, vl, max(dr, 0.0), ur, vr, gf)
+    if w >= 1.0:
+        return f0 * inv, f1 * inv, f2 * inv, 0.0, 0.0
+    g0, g1, g2, cl, cr = _face(dl, el, ul, vl, dr, er, ur, vr, gf, inv, hold, dmax, dry)
+    q = 1.0 - w
+    return (q * g0 + w * f0 * inv, q * g1 + w * f1 * inv, q * g2 + w * f2 * inv, q * cl, q * cr)
 
 
 @njit(cache=True, error_model="numpy")
@@ -365,7 +418,13 @@ def _rhs(H, QX, QY, geo, wall, lo, hi, params, dx, W, dH, dQX, dQY):
                 icf, gf = geo[G_IC2, r, c + 1], geo[G_GXX, r, c + 1]
                 dl, el, vl = dr, er, vr
                 ul = ur if (c < 0 and ur < 0.0) else -ur
-            fm, fn, ft, corr_l, corr_r = _face(dl, el, ul, vl, dr, er, ur, vr, gf, icf, hold, dmax, dry)
+            if left and right:
+                w = _follow_weight(U[r, c], V[r, c], U[r, c + 1], V[r, c + 1])
+            elif left:
+                w = _follow_weight(U[r, c], V[r, c], U[r, c], V[r, c])
+            else:
+                w = _follow_weight(U[r, c + 1], V[r, c + 1], U[r, c + 1], V[r, c + 1])
+            fm, fn, ft, corr_l, corr_r = _blended_face(dl, el, ul, vl, dr, er, ur, vr, gf, icf, hold, dmax, dry, w)
             if left and right:
                 dH[r, c] -= fm * inv_dx
                 dQX[r, c] -= (fn + corr_l) * inv_dx
@@ -441,7 +500,13 @@ def _rhs(H, QX, QY, geo, wall, lo, hi, params, dx, W, dH, dQX, dQY):
                 icf, gf = geo[G_IC2, r + 1, c], geo[G_GYY, r + 1, c]
                 dl, el, vl = dr, er, vr
                 ul = ur if (r < 0 and ur < 0.0) else -ur
-            fm, fn, ft, corr_l, corr_r = _face(dl, el, ul, vl, dr, er, ur, vr, gf, icf, hold, dmax, dry)
+            if low and up:
+                w = _follow_weight(U[r, c], V[r, c], U[r + 1, c], V[r + 1, c])
+            elif low:
+                w = _follow_weight(U[r, c], V[r, c], U[r, c], V[r, c])
+            else:
+                w = _follow_weight(U[r + 1, c], V[r + 1, c], U[r + 1, c], V[r + 1, c])
+            fm, fn, ft, corr_l, corr_r = _blended_face(dl, el, ul, vl, dr, er, ur, vr, gf, icf, hold, dmax, dry, w)
             if low and up:
                 dH[r, c] -= fm * inv_dx
                 dQY[r, c] -= (fn + corr_l) * inv_dx
@@ -578,7 +643,11 @@ def _resist(H, QX, QY, E, RES, geo, wall, lo, hi, params, dt, diag):
             bt = b
             if res:
                 bt += RES[r, c]
-            s_new = max(0.0, s - dt * a) / (1.0 + dt * bt * s)
+            # implicit in the quadratic drag: s_new = s_c - dt b s_new² with s_c = max(0, s - dt a), the
+            # root 2 s_c / (1 + sqrt(1 + 4 dt b s_c)); its fixed point is the steady speed b s² = g_s - a
+            # for any dt (the linearised 1 / (1 + dt b s) of the accelerated s fell short by O(dt g_s))
+            s_c = max(0.0, s - dt * a)
+            s_new = 2.0 * s_c / (1.0 + math.sqrt(1.0 + 4.0 * dt * bt * s_c))
             scale = s_new / s if s > 0.0 else 0.0
             QX[r, c] *= scale
             QY[r, c] *= scale
