@@ -187,7 +187,8 @@ def flow_avaframe_scene(directory: str | Path, *, release: str | None = None, re
     """A hazard scene of flow members (``[hazard] model = "flow"``) built from an AvaFrame directory.
 
     The flow runs AvaFrame's ``samosat`` law with the parameter set of the release volume class
-    (``auto``: samosATAuto) and the reference's simulation type: ``ent`` adds ``[effects.entrainment]``
+    (``auto``: samosATAuto), the centrifugal term in its normal stress (``curvature``, com1DFA's default
+    curvAccInFriction = 1) and the reference's simulation type: ``ent`` adds ``[effects.entrainment]``
     with ``Inputs/ENT/*.shp`` (its ``thickness`` attribute), ``res`` adds ``[effects.resistance]`` with
     ``Inputs/RES/*.shp``, ``entres`` both; ``null`` (or no reference) neither. Nothing is fitted to the
     reference. The ensemble varies the samosAT mu (normal, std 0.02 around the set's value) and the
@@ -197,7 +198,9 @@ def flow_avaframe_scene(directory: str | Path, *, release: str | None = None, re
     ref = _reference_of(root, reference)
     rel, thickness, ci95 = _release_of(inputs, release, ref)
     sim_type = (ref.sim_type if ref is not None else None) or "null"
-    effects: dict = {"samosat": {"parameter_set": "auto"}}
+    # com1DFA's default curvAccInFriction = 1: the centrifugal acceleration enters the normal stress of the
+    # friction law (our ``curvature`` effect); its curvAccInTangent = 0 (not in the tangential equation)
+    effects: dict = {"samosat": {"parameter_set": "auto"}, "curvature": {}}
     for kind, folder, effect in (("ent", "ENT", "entrainment"), ("res", "RES", "resistance")):
         if kind in sim_type:
             files = sorted((inputs / folder).glob("*.shp")) if (inputs / folder).is_dir() else []

@@ -164,7 +164,8 @@ def predict_flow(case, params) -> np.ndarray:
     result = setup.model.run(setup.depth)
     sam = setup.effects["samosat"]
     params["how"] = (f"samosAT {sam['parameter_set']} (mu {sam['mu']:g}), "
-                     f"{'+'.join(n for n in setup.effects if n != 'samosat') or 'null'}, no fit")
+                     f"{'+'.join(n for n in setup.effects if n not in ('samosat', 'curvature')) or 'null'}, "
+                     f"{'curvature, ' if 'curvature' in setup.effects else ''}no fit")
     params[MU] = float(sam["mu"])
     case.fit["flow"] = {k: result.summary.get(k) for k in ("end_reason", "end_time_s", "steps",
                                                           "mass_balance_relative_error")}

@@ -125,7 +125,8 @@ def test_avaframe_flow_scene_takes_the_reference_simulation_type(tmp_path, capsy
                  "--write-scene", str(out)]) == 0
     scene = load_scene(str(out))
     assert scene.hazard.model == "flow" and "calibration" not in scene.raw
-    assert set(scene.effects) == {"samosat"} | extra and scene.effects["samosat"].parameter_set == "auto"
+    # samosAT with com1DFA's default curvature term in the friction (curvAccInFriction = 1)
+    assert set(scene.effects) == {"samosat", "curvature"} | extra and scene.effects["samosat"].parameter_set == "auto"
     from runout.analysis.reference import read_reference
 
     assert scene.ensemble.members == 3
@@ -144,11 +145,11 @@ def test_flow_model_options(capsys):
 
 
 #: measured with the flow model on the shipped avaKot (benchmarks/flow-avaframe.md): runout angle minus
-#: com1DFA's (avaKotNullTest, AIMEC along path_aimec, 1 kPa) and IoU of peak pressure > 1 kPa (2026-12-20,
-#: after the steep-cell reconstruction and film-bank fixes; before: 0.876 and 0.628; the goals are
-#: |d angle| <= 0.5 deg and IoU >= 0.8: avaKot misses both)
-AVAKOT_ANGLE_DIFFERENCE_DEG = 0.897
-AVAKOT_IOU = 0.612
+#: com1DFA's (avaKotNullTest, AIMEC along path_aimec, 1 kPa) and IoU of peak pressure > 1 kPa (2026-12-25:
+#: terrain-following gravity of moving cells, implicit drag, com1DFA's curvature term in the friction;
+#: before: 0.897 and 0.612; the goals are |d angle| <= 0.5 deg, met, and IoU >= 0.8, missed)
+AVAKOT_ANGLE_DIFFERENCE_DEG = 0.367
+AVAKOT_IOU = 0.793
 
 
 def test_flow_side_by_side_with_com1dfa_on_avakot():
