@@ -26,7 +26,10 @@ which keeps the full bed step under a thin layer) and Audusse's second-order cen
 wall cells; the held part of the free-surface jump at a face between two cells at rest goes into an
 apparent topography (Bouchut 2004, *Nonlinear stability of finite volume methods for hyperbolic
 conservation laws*, §4; Mangeney-Castelnau et al. 2003, JGR 108(B11) 2527), so that Coulomb friction
-holds a pile at rest to round-off. Friction and drag act implicitly on the speed along the surface:
+holds a pile at rest to round-off. That reconstruction is the bed of cells at rest; moving cells (face
+speeds from ``FOLLOW_FROM`` on, fully from ``FOLLOW_FULL``) take the bed as the gravity -g H M ∇z of their
+own surface gradient, with the face problem on D alone (:func:`_follow_weight`, :func:`_blended_face`):
+on DEM terrain the reconstruction's face steps form a staircase of banks along an oblique gully. Friction and drag act implicitly on the speed along the surface:
 |U| ← s_c - dt b |U|², s_c = max(0, |U| - dt a), which can stop a cell but never reverses it.
 """
 
