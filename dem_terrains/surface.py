@@ -16,6 +16,7 @@ loop (:func:`evaluate_points`), so the scalar and vectorised paths agree bit for
 
 from __future__ import annotations
 
+import types
 from typing import NamedTuple
 
 import numba
@@ -54,14 +55,13 @@ class SurfaceSample(NamedTuple):
     status: np.ndarray
 
 
-# Not cached: numba specialises this loop on the kernel's dispatcher type, which cannot be reused across
-# processes (always a cache miss) and whose stale index entries make saving fail ("underlying object has
-# vanished"). It compiles once per kernel per process (~0.5 s).
-@numba.njit(cache=False, parallel=True)
-def _evaluate_points(kernel, fparams, table, x, y, out, status):
-    """Parallel loop: ``out[:, k], status[k] = kernel(fparams, table, x[k], y[k])``."""
+def _evaluate_points(fparams, table, x, y, out, status):
+    """Parallel loop: ``out[:, k], status[k] = kernel(fparams, table, x[k], y[k])``.
+
+    A template: ``kernel`` is a global of each copy :func:`points_loop` makes.
+    """
     for k in numba.prange(x.size):
-        z, zx, zy, zxx, zxy, zyy, s = kernel(fparams, table, x[k], y[k])
+        z, zx, zy, zxx, zxy, zyy, s = kernel(fparams, table, x[k], y[k])  # noqa: F821 (the copy's global)
         out[0, k] = z
         out[1, k] = zx
         out[2, k] = zy
@@ -69,6 +69,30 @@ def _evaluate_points(kernel, fparams, table, x, y, out, status):
         out[4, k] = zxy
         out[5, k] = zyy
         status[k] = s
+
+
+_LOOPS: dict = {}
+
+
+def points_loop(kernel):
+    """The compiled parallel loop of :func:`_evaluate_points` for one kernel (made once per process).
+
+    Each kernel gets its own copy of the loop, a function whose global ``kernel`` is that kernel, with a
+    name of its own (``_evaluate_points__<module>_<kernel>``), so numba caches each on disk like any
+    other function. (A loop that takes the kernel as an argument is specialised on the kernel's
+    dispatcher type, which numba cannot cache: it compiled again in every process, ~0.7 s of CPU.)
+    """
+    loop = _LOOPS.get(kernel)
+    if loop is None:
+        func = types.FunctionType(_evaluate_points.__code__, {**_evaluate_points.__globals__, "kernel": kernel},
+                                  _evaluate_points.__name__)
+        py = getattr(kernel, "py_func", kernel)
+        tag = f"{py.__module__}.{py.__qualname__}".replace(".", "_").replace("<", "").replace(">", "")
+        func.__qualname__ = f"_evaluate_points__{tag}"
+        func.__doc__ = _evaluate_points.__doc__
+        loop = numba.njit(cache=True, parallel=True)(func)
+        _LOOPS[kernel] = loop
+    return loop
 
 
 def evaluate_points(kernel, fparams: np.ndarray, table: np.ndarray, x, y) -> SurfaceSample:
@@ -100,7 +124,7 @@ def evaluate_points(kernel, fparams: np.ndarray, table: np.ndarray, x, y) -> Sur
     out = np.empty((6, xf.size), dtype=np.float64)
     status = np.empty(xf.size, dtype=np.int64)
     if xf.size:
-        _evaluate_points(kernel, fparams, table, xf, yf, out, status)
+        points_loop(kernel)(fparams, table, xf, yf, out, status)
     return SurfaceSample(*(row.reshape(shape) for row in out), status.reshape(shape))
 
 

@@ -34,7 +34,7 @@ BOUNDS_RTOL = 1e-9
 NAN = math.nan
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def outside(fparams, x, y):
     """True if ``(x, y)`` lies outside the inclusive bounds of ``fparams`` (NaN is outside)."""
     tol = fparams[4]
@@ -42,7 +42,7 @@ def outside(fparams, x, y):
     return not inside
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def outside_result():
     """The kernel result for a point outside the domain: NaN values, status 1."""
     return NAN, NAN, NAN, NAN, NAN, NAN, 1

@@ -27,7 +27,7 @@ from runout.pointmass.protocol import PointMassEffect, register
 from runout.scene.schema import Number, String, Table
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def entrainment_rate(prm, speed, mass):
     """``(dM/dt, k_m)``: mass rate (kg/s) and momentum deceleration coefficient (1/s, applied as -k_m v).
 
@@ -42,13 +42,13 @@ def entrainment_rate(prm, speed, mass):
     return rate, km
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def no_entrainment(prm, speed, mass):
     """Constant mass."""
     return 0.0, 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def entrainment_slot(prm, speed, mass):
     """Slot ``entrainment`` ``(prm, V_s, M) -> (dM/dt, k_m)``."""
     if prm[P_ON_ENTRAINMENT] != 0.0:

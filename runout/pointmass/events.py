@@ -128,7 +128,7 @@ def final_approach(st, d, h, ref, ter, prm):
 
 
 @njit(cache=True, error_model="numpy")
-def locate_event(cfg, st, d, h, new, de, status, ref, ter, prm, lim):
+def locate_event(tol, cfg, st, d, h, new, de, status, ref, ter, prm, lim):
     """Bisection on the step length for the earliest event of a trial step that ended past one.
 
     Each trial is one step of that length from ``st`` (so the located state has the integrator's
@@ -143,7 +143,7 @@ def locate_event(cfg, st, d, h, new, de, status, ref, ter, prm, lim):
         tau = 0.5 * (lo + hi)
         if tau <= lo or tau >= hi:
             break
-        n2, d2, s2, e2 = advance(cfg, st, d, tau, ref, ter, prm)
+        n2, d2, s2, e2 = advance(tol, cfg, st, d, tau, ref, ter, prm)
         if happened(n2, d2, s2, ref, lim):
             hi, n_hi, d_hi, s_hi = tau, n2, d2, s2
         else:

@@ -3,14 +3,24 @@
 :func:`integrate_member` runs member ``m`` (parameters ``prm2[m]``, start ``start2[m]``, terrain
 parameters ``fp2[m]``) and writes its results into ``out[m]``. :func:`run_parallel` runs many members
 with ``numba.prange``; :func:`run_serial` is the same loop without threads (single runs, and Dask
-chunks, whose workers already run side by side). Members share nothing but read-only inputs, and each
-writes only its own rows, so the results do not depend on the number of threads or on chunking.
+chunks, whose workers already run side by side), in Python. Members share nothing but read-only inputs,
+and each writes only its own rows, so the results do not depend on the number of threads or on chunking.
 
 The drivers take four groups: ``members`` (indices into the member arrays), ``inputs = (tcode, fp2, tb,
-prm2, start2, num, geo)`` (terrain code, per-member surface parameters, surface table, per-member
-parameter rows, start rows, numerics, grid geometry), ``outputs = (rec, vis_node, vis_v, out)`` and the
-visit capacity per member ``vis_cap``. Every argument has one type whatever the terrain and effects,
-so each driver is compiled once (and cached).
+prm2, start2, num, geo, tol)`` (terrain code, per-member surface parameters, surface table or None,
+per-member parameter rows, start rows, numerics, grid geometry, integrator tolerances or None),
+``outputs = (rec, vis_node, vis_v, out)`` and the visit capacity per member ``vis_cap``.
+
+The effects and the terrain are run-time switches and codes: one compilation serves every effect set
+and every surface of a family. Two choices are made when numba compiles the kernel, from the types of
+the inputs: the surface family (``tb`` None: the analytic surfaces; a table: the DEM,
+:func:`runout.pointmass.surfaces.surface_inline`) and the integrator (``tol`` None: RK4, else
+Dormand-Prince, :func:`runout.pointmass.steppers.advance`), so that a run compiles only the code it
+can reach: at most four variants, each compiled once and cached, the first of them in a cold run.
+
+Compile time (numba finalises every compiled function by linking in all its callees and optimising and
+generating machine code for the whole): the call chain above the point's life is one compiled function,
+:func:`integrate_member` (the attempt inlined, the serial driver a Python loop).
 """
 
 from __future__ import annotations
@@ -115,11 +125,13 @@ def _row_values_impl(a2, m):
     return impl
 
 
-@njit(cache=True, error_model="numpy")
-def _member_attempt(m, inp, start2, record, rec, spreading, cap_vis, cap_main):
+@njit(cache=True, inline="always", error_model="numpy")
+def _member_attempt(m, tol, inp, start2, record, rec, spreading, cap_vis, cap_main):
     """One attempt at member ``m`` with buffers of the given capacities (the caller retries on overflow).
 
-    ``inp = (ter, prm, num, geo)`` as :func:`runout.pointmass.point.integrate_point` takes it.
+    ``inp = (ter, prm, num, geo)`` as :func:`runout.pointmass.point.integrate_point` takes it. The main
+    point (``k = -1``) and then its pending sub-points run through one call of ``integrate_point``:
+    inlined here (and this function into :func:`integrate_member`), the point's code is compiled once.
     """
     prm = inp[1]
     ctr = np.zeros(N_CTR, dtype=np.int64)
@@ -135,44 +147,52 @@ def _member_attempt(m, inp, start2, record, rec, spreading, cap_vis, cap_main):
     loc_v = np.empty(cap_vis)
     o = np.zeros(N_OUT)
     s = start2[m]
-    st0 = (s[S_X], s[S_Y], s[S_U], s[S_W], s[S_M], 0.0, 0.0)
-    main = (np.int64(0), np.int64(-1), np.int64(0), 1.0, np.int64(0),
-            np.int64(MAIN_STORED if spreading else MAIN_PLAIN))
-    reason, t_end, st, z_end, z0, vmax = integrate_point(
-        main, st0, 0.0, inp, (rec, loc_node, loc_v, ctr, pend, mp, env), (record, bin_m))
-    o[O_T] = t_end
-    o[O_X] = st[ST_X]
-    o[O_Y] = st[ST_Y]
-    o[O_Z] = z_end
-    o[O_Z0] = z0
-    o[O_X0] = s[S_X]
-    o[O_Y0] = s[S_Y]
-    o[O_SH] = st[ST_SH]
-    o[O_S] = st[ST_S]
-    o[O_VMAX] = vmax
-    o[O_MASS] = st[ST_M]
-    o[O_REASON] = reason
-    total = st[ST_M]
-    vmax_all = vmax
+    total = 0.0
+    vmax_all = 0.0
     width = 0.0
-    if ctr[K_NPEND] > 0 and ctr[K_OVERFLOW] == 0:
-        nmain = ctr[K_NMAIN]
-        env = np.zeros((2, int(mp[nmain - 1, 2] / bin_m) + 1))
-        k = 0
-        while k < ctr[K_NPEND] and ctr[K_OVERFLOW] == 0:
+    k = -1
+    while True:
+        if k < 0:
+            pt = (np.int64(0), np.int64(-1), np.int64(0), 1.0, np.int64(0),
+                  np.int64(MAIN_STORED if spreading else MAIN_PLAIN))
+            st0 = (s[S_X], s[S_Y], s[S_U], s[S_W], s[S_M], 0.0, 0.0)
+            t0 = 0.0
+        else:
             q = pend[k]
-            sub = (q[Q_X], q[Q_Y], q[Q_U], q[Q_W], q[Q_M], q[Q_S], q[Q_SH])
             pt = (np.int64(q[Q_ID]), np.int64(q[Q_PARENT]), np.int64(q[Q_DEPTH]), q[Q_WEIGHT],
                   np.int64(q[Q_CURSOR]), np.int64(SUB_POINT))
-            r2, t2, st2, z2, _z02, vmax2 = integrate_point(
-                pt, sub, q[Q_T], inp, (rec, loc_node, loc_v, ctr, pend, mp, env), (record, bin_m))
-            total += q[Q_WEIGHT] * st2[ST_M]
-            if vmax2 > vmax_all:
-                vmax_all = vmax2
-            k += 1
-        for b in range(env.shape[1]):
-            if env[0, b] - env[1, b] > width:
-                width = env[0, b] - env[1, b]
+            st0 = (q[Q_X], q[Q_Y], q[Q_U], q[Q_W], q[Q_M], q[Q_S], q[Q_SH])
+            t0 = q[Q_T]
+        reason, t_end, st, z_end, z0, vmax = integrate_point(
+            tol, pt, st0, t0, inp, (rec, loc_node, loc_v, ctr, pend, mp, env), (record, bin_m))
+        if k < 0:
+            o[O_T] = t_end
+            o[O_X] = st[ST_X]
+            o[O_Y] = st[ST_Y]
+            o[O_Z] = z_end
+            o[O_Z0] = z0
+            o[O_X0] = s[S_X]
+            o[O_Y0] = s[S_Y]
+            o[O_SH] = st[ST_SH]
+            o[O_S] = st[ST_S]
+            o[O_VMAX] = vmax
+            o[O_MASS] = st[ST_M]
+            o[O_REASON] = reason
+            total = st[ST_M]
+            vmax_all = vmax
+            if ctr[K_NPEND] == 0 or ctr[K_OVERFLOW] != 0:
+                break
+            env = np.zeros((2, int(mp[ctr[K_NMAIN] - 1, 2] / bin_m) + 1))
+        else:
+            total += q[Q_WEIGHT] * st[ST_M]
+            if vmax > vmax_all:
+                vmax_all = vmax
+        k += 1
+        if k >= ctr[K_NPEND] or ctr[K_OVERFLOW] != 0:
+            for b in range(env.shape[1]):
+                if env[0, b] - env[1, b] > width:
+                    width = env[0, b] - env[1, b]
+            break
     o[O_MASS_TOTAL] = total
     o[O_VMAX_ALL] = vmax_all
     o[O_WIDTH] = width
@@ -193,7 +213,7 @@ def integrate_member(i, m, inputs, outputs, vis_cap):
     only the first ``vis_cap`` (by node index) are stored and the caller reruns the member with a larger
     buffer.
     """
-    tcode, fp2, tb, prm2, start2, num, geo = inputs
+    tcode, fp2, tb, prm2, start2, num, geo, tol = inputs
     rec, vis_node, vis_v, out = outputs
     # the member's rows as pointers and the table as a view, none reference-counted (row_values,
     # surfaces.table_view): an array passed down the (not inlined) calls of the step costs two
@@ -208,7 +228,7 @@ def integrate_member(i, m, inputs, outputs, vis_cap):
     cap_vis = np.int64(1024)
     cap_main = int(min(num[N_TMAX] / num[N_DT], 65536.0)) + 64 if spreading else 1
     while True:
-        ctr, loc_node, loc_v, o = _member_attempt(m, inp, start2, record, rec, spreading, cap_vis, cap_main)
+        ctr, loc_node, loc_v, o = _member_attempt(m, tol, inp, start2, record, rec, spreading, cap_vis, cap_main)
         if ctr[K_OVERFLOW] == 0:
             break
         cap_vis *= 4
@@ -231,8 +251,13 @@ def run_parallel(members, inputs, outputs, vis_cap):
         integrate_member(np.int64(i), members[i], inputs, outputs, vis_cap)
 
 
-@njit(cache=True, error_model="numpy")
 def run_serial(members, inputs, outputs, vis_cap):
-    """Run ``members`` one after the other (same results as :func:`run_parallel`)."""
+    """Run ``members`` one after the other (same results as :func:`run_parallel`).
+
+    A Python loop over the compiled :func:`integrate_member`: a compiled serial driver would be one
+    more level of the call chain for numba to compile, which (linking in the whole kernel and
+    optimising and generating its machine code again) took ~0.8 s of CPU on a cold cache; a call from
+    Python costs microseconds against the member's milliseconds of integration.
+    """
     for i in range(members.size):
         integrate_member(i, members[i], inputs, outputs, vis_cap)

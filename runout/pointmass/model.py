@@ -23,6 +23,7 @@ from runout.pointmass import layout as L
 from runout.pointmass.effects import EFFECTS, default_row
 from runout.pointmass.kernel import FP_SIZE, run_parallel, run_serial
 from runout.pointmass.protocol import SLOT_NAMES
+from runout.pointmass.steppers import tolerances
 from runout.pointmass.surfaces import (
     TERRAIN_KERNELS,
     no_table,
@@ -301,7 +302,7 @@ class PointMassModel:
         rec = np.zeros((rec_cap, L.N_REC))
         vis_node = np.empty(block * vis_cap, dtype=np.int64)
         vis_v = np.empty(block * vis_cap)
-        inputs = (np.int64(self.tcode), fp2, self.table, prm2, starts, num, self.geo)
+        inputs = (np.int64(self.tcode), fp2, self.table, prm2, starts, num, self.geo, tolerances(num))
         node_parts, speed_parts, over = [], [], []
         for a in range(0, n, block):
             members = np.arange(a, min(a + block, n), dtype=np.int64)

@@ -63,7 +63,6 @@ from runout.pointmass.layout import (
     K_OVERFLOW,
     K_REJECTED,
     K_STEPS,
-    METHOD_RK4,
     N_DT,
     N_LIFT_END,
     N_LIFT_HEIGHT,
@@ -241,7 +240,7 @@ def _visit_step(geo, vis_node, vis_v, nvis, last, ctr, old, st, v_start, v_end):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _trial_step(cfg, st, d, h, h_next, dt, ref, ter, prm, lim):
+def _trial_step(tol, cfg, st, d, h, h_next, dt, ref, ter, prm, lim):
     """Try one step of length ``h`` from ``st``; returns ``(event, status, tau, state, derivative, h_next)``.
 
     The closed-form final approach when it applies; else a step of the integrator, its error control
@@ -254,13 +253,13 @@ def _trial_step(cfg, st, d, h, h_next, dt, ref, ter, prm, lim):
     if d[D_FRICTION] > 0.0 and d[D_SPEED] < QS_KAPPA * d[D_FRICTION] * h:
         event, tau, new, de = final_approach(st, d, h, ref, ter, prm)
     if event == EV_NONE:
-        new, de, status, err = advance(cfg, st, d, h, ref, ter, prm)
-        if cfg[0] != METHOD_RK4 and status == 0:
+        new, de, status, err = advance(tol, cfg, st, d, h, ref, ter, prm)
+        if tol is not None and status == 0:
             h_next = h * (5.0 if err <= 0.0 else min(5.0, max(0.2, 0.9 * err ** -0.2)))
             if err > 1.0 and h > 1e-9 * dt:
                 return EV_REJECTED, 0, tau, new, de, h_next
         if happened(new, de, status, ref, lim):
-            event, ev_status, tau, new, de = locate_event(cfg, st, d, h, new, de, status, ref, ter, prm, lim)
+            event, ev_status, tau, new, de = locate_event(tol, cfg, st, d, h, new, de, status, ref, ter, prm, lim)
         elif lim[3] > 0.0 and de[D_SPEED] < lim[3] and de[D_SPEED] < d[D_SPEED]:
             event = EV_SLOW
     return event, ev_status, tau, new, de, h_next
@@ -325,11 +324,14 @@ def _status_reason(status):
 
 
 @njit(cache=True, error_model="numpy")
-def integrate_point(pt, st, t0, inp, bufs, opts):
+def integrate_point(tol, pt, st, t0, inp, bufs, opts):
     """Integrate one point from ``st`` at ``t0`` to its end.
 
     Parameters
     ----------
+    tol : tuple or None
+        The integrator: None for RK4, else the Dormand-Prince tolerances (``steppers.advance``; an
+        argument of its own, so that numba compiles only the integrator a kernel is called for).
     pt : tuple
         The point: ``(pid, parent, depth, weight, cursor, is_main)``: point id (0 main), parent id (-1
         for the main point), branching depth, weight (1 mass-carrying, 0 tracer), the main-path segment
@@ -424,7 +426,7 @@ def integrate_point(pt, st, t0, inp, bufs, opts):
             break
         h = min(h_next, dt, remaining)
         # -- step --------------------------------------------------------------------------------------
-        event, ev_status, tau, new, de, h_next = _trial_step(cfg, st, d, h, h_next, dt, ref, ter, prm, lim)
+        event, ev_status, tau, new, de, h_next = _trial_step(tol, cfg, st, d, h, h_next, dt, ref, ter, prm, lim)
         if event == EV_REJECTED:
             ctr[K_REJECTED] += 1
             continue

@@ -56,7 +56,7 @@ def segment_samples(inv_dx, xa, ya, xb, yb):
     return max(1, int(math.ceil(2.0 * length * inv_dx)))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _sift_down(nodes, speeds, root, end):
     """Restore the max-heap order of ``nodes[:end]`` (speeds move with their nodes) below ``root``."""
     while True:
@@ -72,7 +72,7 @@ def _sift_down(nodes, speeds, root, end):
         root = child
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def sort_visits(nodes, speeds, count):
     """Sort the first ``count`` visits by node, in place (heap sort: O(n log n), small to compile)."""
     for root in range(count // 2 - 1, -1, -1):
@@ -83,7 +83,7 @@ def sort_visits(nodes, speeds, count):
         _sift_down(nodes, speeds, 0, end)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def compact_visits(nodes, speeds, count):
     """Reduce ``count`` visits to distinct nodes (ascending) with their largest speed; returns the count.
 

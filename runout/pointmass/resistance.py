@@ -38,7 +38,7 @@ from runout.scene.schema import Number, Table
 
 
 # -- laws --------------------------------------------------------------------------------------------
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def coulomb_friction(prm, n_per_mass):
     """Kinetic Coulomb friction per unit mass, ``mu max(N/M, 0)`` (m/s^2)."""
     if n_per_mass > 0.0:
@@ -46,7 +46,7 @@ def coulomb_friction(prm, n_per_mass):
     return 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def coulomb_hold(prm, gradient):
     """Static friction holds a mass at rest: ``|grad z| = tan(theta) <= mu_s``.
 
@@ -56,13 +56,13 @@ def coulomb_hold(prm, gradient):
     return gradient <= prm[P_MU_S]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def centripetal_normal(prm, q_curv, w_norm):
     """Normal force per unit mass with the centripetal term, ``(g + Q)/W = g cos(theta) + V^2 kappa_n``."""
     return (GRAVITY + q_curv) / w_norm
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def viscous_coefficient(prm, mass):
     """``b`` (1/s): ``B/M`` in the force reading, ``b`` in the per-unit-mass reading."""
     if prm[P_B_MASS] != 0.0:
@@ -70,7 +70,7 @@ def viscous_coefficient(prm, mass):
     return prm[P_B] / max(mass, 1e-300)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def turbulent_coefficient(prm, mass):
     """``c`` (1/m): ``C/M`` in the force reading, ``c`` in the per-unit-mass reading."""
     if prm[P_C_MASS] != 0.0:
@@ -79,38 +79,38 @@ def turbulent_coefficient(prm, mass):
 
 
 # -- no-ops (the slots without their effect) -----------------------------------------------------------
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def no_friction(prm, n_per_mass):
     """No Coulomb friction."""
     return 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def no_hold(prm, gradient):
     """Without friction a mass at rest stays only on level ground."""
     return gradient <= 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def plain_normal(prm, q_curv, w_norm):
     """Normal force per unit mass without the centripetal term, ``g cos(theta) = g / W``."""
     return GRAVITY / w_norm
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def no_viscous(prm, mass):
     """No viscous drag."""
     return 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def no_turbulent(prm, mass):
     """No turbulent drag."""
     return 0.0
 
 
 # -- slot dispatchers ------------------------------------------------------------------------------------
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def friction_slot(prm, n_per_mass):
     """Slot ``friction`` ``(prm, N/M) -> mu N / M`` (m/s^2)."""
     if prm[P_ON_FRICTION] != 0.0:
@@ -118,7 +118,7 @@ def friction_slot(prm, n_per_mass):
     return no_friction(prm, n_per_mass)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def static_hold_slot(prm, gradient):
     """Slot ``static_hold`` ``(prm, |grad z|) -> bool``: does a mass at rest stay?"""
     if prm[P_ON_FRICTION] != 0.0:
@@ -126,7 +126,7 @@ def static_hold_slot(prm, gradient):
     return no_hold(prm, gradient)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def normal_force_slot(prm, q_curv, w_norm):
     """Slot ``normal_force`` ``(prm, Q, W) -> N / M`` used by Coulomb friction (m/s^2)."""
     if prm[P_ON_CURVATURE] != 0.0:
@@ -134,7 +134,7 @@ def normal_force_slot(prm, q_curv, w_norm):
     return plain_normal(prm, q_curv, w_norm)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def viscous_drag_slot(prm, mass):
     """Slot ``viscous_drag`` ``(prm, M) -> b`` (1/s)."""
     if prm[P_ON_VISCOUS] != 0.0:
@@ -142,7 +142,7 @@ def viscous_drag_slot(prm, mass):
     return no_viscous(prm, mass)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def turbulent_drag_slot(prm, mass):
     """Slot ``turbulent_drag`` ``(prm, M) -> c`` (1/m)."""
     if prm[P_ON_TURBULENT] != 0.0:

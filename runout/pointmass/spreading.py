@@ -48,7 +48,7 @@ from runout.pointmass.surfaces import surface_at
 from runout.scene.schema import Integer, Number, String, Table
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def takeuchi_due(prm, depth, ds_since):
     """Spreading slot ``branch_due``: a point of ``depth`` branches after ``interval_m`` of path.
 
@@ -57,7 +57,7 @@ def takeuchi_due(prm, depth, ds_since):
     return depth < prm[P_SP_DEPTH] and ds_since >= prm[P_SP_INTERVAL]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def takeuchi_lateral_speed(prm, speed, mass, w_norm):
     """Spreading slot ``lateral_speed``: ``u_s = epsilon V`` or ``sqrt(k_a g h cos(theta))``.
 
@@ -69,19 +69,19 @@ def takeuchi_lateral_speed(prm, speed, mass, w_norm):
     return math.sqrt(max(prm[P_SP_KA] * GRAVITY * h / w_norm, 0.0))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def no_branch(prm, depth, ds_since):
     """No spreading."""
     return False
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def no_lateral_speed(prm, speed, mass, w_norm):
     """Never called without spreading (``no_branch`` is False)."""
     return 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def branch_due_slot(prm, depth, ds_since):
     """Slot ``branch_due`` ``(prm, depth, path since the last branching) -> bool``."""
     if prm[P_ON_SPREADING] != 0.0:
@@ -89,7 +89,7 @@ def branch_due_slot(prm, depth, ds_since):
     return no_branch(prm, depth, ds_since)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def lateral_speed_slot(prm, speed, mass, w_norm):
     """Slot ``lateral_speed`` ``(prm, V, M, W) -> u_s`` (m/s) of the spawned children."""
     if prm[P_ON_SPREADING] != 0.0:

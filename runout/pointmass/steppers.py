@@ -19,13 +19,15 @@ by ``atol + rtol |y|`` over position, velocity and mass.
 
 Every stepper takes the state ``st``, the start derivative, the step ``h``, the reference direction
 ``ref = (ru, rw)``, the terrain ``ter`` and the member parameter row ``prm``; :func:`advance` picks the
-method from the integration settings ``cfg`` (:func:`settings`).
+method from the tolerances ``tol`` (None for RK4, :func:`tolerances`), a choice made when numba
+compiles the kernel.
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from runout.pointmass.dynamics import rhs
@@ -60,21 +62,40 @@ def _at(st, h, d):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def settings(num, m_tol):
-    """The integration settings of a point: ``(method, max_sub, rtol, atol_x, atol_v, atol_m)``.
+    """The integration settings of a point: ``(max_sub, atol_m)``.
 
     ``num`` is the numerics array (``layout.N_*``), ``m_tol`` the mass tolerance of the point.
     """
-    return int(num[N_METHOD]), int(num[N_MAX_SUB]), num[N_RTOL], num[N_ATOL_X], num[N_ATOL_V], m_tol
+    return int(num[N_MAX_SUB]), m_tol
+
+
+def tolerances(num):
+    """The integrator a kernel is compiled for: None (RK4) or Dormand-Prince's ``[rtol, atol_x, atol_v]``.
+
+    ``num`` is the numerics array (``layout.N_*``); the model passes the result to the drivers.
+    """
+    if num[N_METHOD] == METHOD_RK4:
+        return None
+    # an array, not a tuple: the parallel driver's loop body (a gufunc) takes no tuple of scalars
+    return np.array([num[N_RTOL], num[N_ATOL_X], num[N_ATOL_V]])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def advance(cfg, st, d1, h, ref, ter, prm):
-    """One step of the configured method; returns ``(state, end_derivative, status, error_norm)``."""
-    method, max_sub, rtol, atol_x, atol_v, atol_m = cfg
-    if method == METHOD_RK4:
+def advance(tol, cfg, st, d1, h, ref, ter, prm):
+    """One step of the integrator; returns ``(state, end_derivative, status, error_norm)``.
+
+    ``tol`` is None for RK4, else the Dormand-Prince tolerances ``[rtol, atol_x, atol_v]``
+    (:func:`tolerances`); ``cfg = (max_sub, atol_m)`` (:func:`settings`). ``tol`` is an argument of
+    every compiled function that calls this one (``integrate_point``, ``locate_event``), so numba
+    prunes the branch of the other integrator when it compiles them (``tol is None`` is known from the
+    argument's type): a kernel for RK4 scenes has no Dormand-Prince code and the other way round
+    (measured: ~2 s of CPU less for a cold RK4 run).
+    """
+    max_sub, atol_m = cfg
+    if tol is None:
         new, de, status = rk4_step(st, d1, h, max_sub, ref, ter, prm)
         return new, de, status, 0.0
-    return dopri5_step(st, d1, h, rtol, atol_x, atol_v, atol_m, ref, ter, prm)
+    return dopri5_step(st, d1, h, tol[0], tol[1], tol[2], atol_m, ref, ter, prm)
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -2,13 +2,16 @@
 
 The kernel gets the terrain as one tuple ``ter = (tcode, fp, tb)``: the code of its surface kernel (the
 index in :data:`TERRAIN_KERNELS`), the member's surface parameters ``fp`` (1-D float64) and the surface's
-table ``tb`` (2-D float64: the DEM sampler's coefficients; a 1 x 1 dummy for analytic surfaces).
-:func:`surface_inline` evaluates it with a branch on the code, so one compiled kernel serves every
-terrain; the DEM sampler's body is inlined there (``dem_terrains.sampler.INLINE_BODIES``). Every surface
-kernel returns ``(z, z_x, z_y, z_xx, z_xy, z_yy, status)`` (protocol of :mod:`dem_terrains.surface`).
+table ``tb``: the DEM sampler's coefficients (2-D float64), or None for an analytic surface.
+:func:`surface_inline` evaluates it: numba compiles it for one of the two families, from the type of
+``tb`` (the DEM sampler's body, inlined, ``dem_terrains.sampler.INLINE_BODIES``; or a branch on the
+code over the analytic kernels), so one compiled kernel serves every analytic surface and another the
+DEMs, and neither carries the other's code (measured: the DEM body and the analytic kernels in every
+kernel cost ~1.5 s of CPU each on a cold cache). Every surface kernel returns
+``(z, z_x, z_y, z_xx, z_xy, z_yy, status)`` (protocol of :mod:`dem_terrains.surface`).
 
 A new analytic surface: append its kernel to :data:`TERRAIN_KERNELS` and a branch to
-:func:`surface_inline` (codes are positions: keep the order).
+:func:`analytic_surface` (codes are positions: keep the order).
 """
 
 from __future__ import annotations
@@ -44,9 +47,9 @@ T_RETIRED, T_FLAT, T_PLANE, T_VALLEY, T_PARABOLA, T_HOCKEY, T_BOWL, T_COEFF = ra
 _coeff_body = INLINE_BODIES[bicubic_coeff_kernel]
 
 
-def no_table() -> np.ndarray:
-    """The table of an analytic surface (unused by its kernel; one array type for every terrain)."""
-    return np.zeros((1, 1))
+def no_table() -> None:
+    """The table of an analytic surface: None (its kernels do not read it; it selects the family)."""
+    return None
 
 
 def uses_table(kernel) -> bool:
@@ -84,17 +87,16 @@ def table_view(table):
 
 @overload(table_view)
 def _table_view_impl(table):
+    if isinstance(table, types.NoneType):
+        return lambda table: None
     def impl(table):
         return numba.carray(data_pointer(table.ctypes), table.shape)
     return impl
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def surface_inline(ter, x, y):
-    """The surface ``ter = (tcode, fp, tb)`` at (x, y), inlined into the caller (the step's right-hand side)."""
-    tcode, fp, tb = ter
-    if tcode == T_COEFF:
-        return _coeff_body(fp, tb, x, y)
+def analytic_surface(tcode, fp, tb, x, y):
+    """The analytic surface of code ``tcode`` at (x, y) (``tb`` is None: the kernels do not read it)."""
     if tcode == T_VALLEY:
         return parabolic_valley_kernel(fp, tb, x, y)
     if tcode == T_PLANE:
@@ -106,6 +108,33 @@ def surface_inline(ter, x, y):
     if tcode == T_HOCKEY:
         return hockey_stick_kernel(fp, tb, x, y)
     return bowl_kernel(fp, tb, x, y)
+
+
+def surface_inline(ter, x, y):
+    """The surface ``ter = (tcode, fp, tb)`` at (x, y), inlined into the caller (the step's right-hand side).
+
+    Compiled (:func:`_surface_inline_impl`): the code of the family ``tb`` selects (None: analytic,
+    else the DEM's coefficient table), chosen when numba types the call. As plain Python (the traced
+    runs) the same choice at run time.
+    """
+    tcode, fp, tb = ter
+    if tb is None:
+        return analytic_surface(tcode, fp, tb, x, y)
+    return _coeff_body(fp, tb, x, y)
+
+
+@overload(surface_inline, inline="always")
+def _surface_inline_impl(ter, x, y):
+    if isinstance(ter[2], types.NoneType):
+        def analytic(ter, x, y):
+            tcode, fp, tb = ter
+            return analytic_surface(tcode, fp, tb, x, y)
+        return analytic
+
+    def dem(ter, x, y):
+        tcode, fp, tb = ter
+        return _coeff_body(fp, tb, x, y)
+    return dem
 
 
 @njit(cache=True, error_model="numpy")

@@ -47,7 +47,7 @@ def test_dem_model_passes_an_aligned_copy_of_the_coefficient_table():
 def test_analytic_model_passes_no_table():
     valley = ParabolicValley(length_m=100, width_m=50, slope_deg=30, curvature_per_m=0.01, spacing_m=10.0)
     model = _model(valley, valley.to_grid())
-    assert model.table.shape == (1, 1) and model.tcode == 3      # a dummy: one array type for every terrain
+    assert model.table is None and model.tcode == 3      # None: the kernel is compiled for the analytic family
 
 
 def test_unknown_surface_kernel_is_refused():
