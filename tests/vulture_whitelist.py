@@ -48,6 +48,6 @@ runout.pointmass.api.PathResult.max_pressure, runout.pointmass.api.PathResult.wr
 runout.pointmass.api.EnsembleResult.write_geotiffs  # public Python API (README example)
 runout.pointmass.layout.N_STATE, runout.pointmass.layout.N_DERIV, runout.pointmass.layout.N_GRID  # record sizes (layout documentation)
 runout.pointmass.layout.D_X, runout.pointmass.layout.D_Y, runout.pointmass.layout.D_U, runout.pointmass.layout.D_W, runout.pointmass.layout.D_S  # derivative indices (layout documentation)
-runout.pointmass.surfaces.T_BOWL, runout.pointmass.surfaces.T_RETIRED  # terrain codes of the bowl and the retired code 0 (the table of codes)
-runout.pointmass.kernel._row_values_impl, runout.pointmass.surfaces._table_view_impl  # numba @overload implementations (registered by the decorator)
+runout.pointmass.surfaces.T_BOWL, runout.pointmass.surfaces.T_RETIRED, runout.pointmass.surfaces.T_COEFF  # terrain codes of the bowl, the retired code 0 and the DEM (the table of codes)
+runout.pointmass.kernel._row_values_impl, runout.pointmass.surfaces._table_view_impl, runout.pointmass.surfaces._surface_inline_impl  # numba @overload implementations (registered by the decorator)
 on_start, on_end                                   # numba.core.event.Listener methods, called by numba (runout/progress.py)

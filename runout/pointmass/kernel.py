@@ -2,7 +2,7 @@
 
 :func:`integrate_member` runs member ``m`` (parameters ``prm2[m]``, start ``start2[m]``, terrain
 parameters ``fp2[m]``) and writes its results into ``out[m]``. :func:`run_parallel` runs many members
-with ``numba.prange``; :func:`run_serial` is the same loop without threads (single runs, and Dask
+on threads; :func:`run_serial` is the same loop without threads (single runs, and Dask
 chunks, whose workers already run side by side), in Python. Members share nothing but read-only inputs,
 and each writes only its own rows, so the results do not depend on the number of threads or on chunking.
 
@@ -25,6 +25,8 @@ generating machine code for the whole): the call chain above the point's life is
 
 from __future__ import annotations
 
+import threading
+from concurrent.futures import ThreadPoolExecutor
 
 import numba
 import numpy as np
@@ -205,7 +207,7 @@ def _member_attempt(m, tol, inp, start2, record, rec, spreading, cap_vis, cap_ma
     return ctr, loc_node, loc_v, o
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def integrate_member(i, m, inputs, outputs, vis_cap):
     """Run member ``m``; the ``i``-th of this call, its distinct visits go to ``vis_*[i * vis_cap:]``.
 
@@ -243,12 +245,36 @@ def integrate_member(i, m, inputs, outputs, vis_cap):
         vis_v[base + k] = loc_v[k]
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
-def run_parallel(members, inputs, outputs, vis_cap):
-    """Run ``members`` (indices into the member arrays) in parallel (``numba.prange``)."""
-    for i in numba.prange(members.size):
-        # the prange index is unsigned: as int64 the serial driver's compilation of integrate_member serves
-        integrate_member(np.int64(i), members[i], inputs, outputs, vis_cap)
+def run_parallel(members, inputs, outputs, vis_cap, chunk=4):
+    """Run ``members`` on ``numba.get_num_threads()`` threads (same results as :func:`run_serial`).
+
+    Python threads, each taking the next ``chunk`` members when it becomes free, call the compiled
+    :func:`integrate_member`, which releases the GIL (``nogil``), so the members run side by side. A
+    ``numba.prange`` driver did the same but was a compilation of its own: its loop body and the
+    driver each link in the whole kernel and generate its machine code again (~3.5 s of CPU on a cold
+    cache, for every surface family and integrator).
+    """
+    n = members.size
+    threads = min(numba.get_num_threads(), (n + chunk - 1) // chunk)
+    if threads <= 1:
+        run_serial(members, inputs, outputs, vis_cap)
+        return
+    lock = threading.Lock()
+    cursor = [0]
+
+    def work():
+        while True:
+            with lock:
+                a = cursor[0]
+                cursor[0] = a + chunk
+            if a >= n:
+                return
+            for i in range(a, min(a + chunk, n)):
+                integrate_member(i, members[i], inputs, outputs, vis_cap)
+
+    with ThreadPoolExecutor(threads) as pool:
+        for done in [pool.submit(work) for _ in range(threads)]:
+            done.result()
 
 
 def run_serial(members, inputs, outputs, vis_cap):

@@ -14,7 +14,6 @@ import math
 from dataclasses import dataclass
 from typing import Mapping
 
-import numba
 import numpy as np
 
 from dem_terrains.sampler import aligned_empty
@@ -40,9 +39,9 @@ PARALLEL_MIN_MEMBERS = 64
 #: block to block) stay small, instead of one buffer for all members (200 MB for 10 000 members, whose
 #: first touch cost up to 0.5 s of system time)
 MEMBER_BLOCK = 2048
-#: members per chunk of the parallel driver's loop, handed out to the threads as they become free (numba's
-#: default splits a block into one equal share per thread up front: members differ several-fold in their
-#: steps, and a thread descheduled on a shared machine holds up the block's end)
+#: members per chunk of the parallel driver, handed out to the threads as they become free (one equal
+#: share per thread up front would not do: members differ several-fold in their steps, and a thread
+#: descheduled on a shared machine would hold up the block's end)
 PARALLEL_CHUNK = 4
 #: size of the per-block visit buffers (node index + speed per slot: 16 bytes)
 VISIT_BUFFER_BYTES = 4e7
@@ -60,8 +59,7 @@ def _call(driver, members, inputs, outputs, vis_cap) -> None:
     The chunking changes which thread runs a member, not its results (members share nothing).
     """
     if driver is run_parallel:
-        with numba.parallel_chunksize(PARALLEL_CHUNK):
-            driver(members, inputs, outputs, vis_cap)
+        driver(members, inputs, outputs, vis_cap, PARALLEL_CHUNK)
     else:
         driver(members, inputs, outputs, vis_cap)
 
@@ -278,7 +276,8 @@ class PointMassModel:
         record : bool
             Record the paths of member 0 (every step of every point).
         parallel : bool, optional
-            Run members with ``numba.prange`` (default: from :data:`PARALLEL_MIN_MEMBERS` members on).
+            Run members on ``numba.get_num_threads()`` threads (default: from
+            :data:`PARALLEL_MIN_MEMBERS` members on).
         """
         starts = np.array(starts, dtype=np.float64, order="C").reshape(-1, L.N_START)
         n = starts.shape[0]

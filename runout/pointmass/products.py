@@ -20,7 +20,6 @@ from pathlib import Path
 import numpy as np
 
 from runout.io.atomic import write_text
-from runout.io.table import write_csv
 from runout.pointmass import layout as L
 
 PATH_COLUMNS = ("t_s", "point_id", "parent_id", "x_m", "y_m", "z_m", "s_m", "speed_mps", "mass_kg",
@@ -28,16 +27,26 @@ PATH_COLUMNS = ("t_s", "point_id", "parent_id", "x_m", "y_m", "z_m", "s_m", "spe
 
 
 def write_path_csv(run, path: Path) -> Path:
-    """Write every recorded step of every point (sorted by point, then time)."""
+    """Write every recorded step of every point (sorted by point, then time).
+
+    Cells are formatted column by column (``repr`` of each float, ``str`` of each int: the text
+    :func:`runout.io.table.write_csv` writes) instead of cell by cell from numpy scalars: a run records
+    ~10^4-10^5 rows, and the per-cell conversions took ~0.5 s of a short run.
+    """
     rec = run.records
     order = np.lexsort((np.arange(len(rec)), rec[:, L.R_ID]))
-    rows = []
-    for r in rec[order]:
-        reason = int(r[L.R_REASON])
-        rows.append((float(r[L.R_T]), int(r[L.R_ID]), int(r[L.R_PARENT]), float(r[L.R_X]), float(r[L.R_Y]),
-                     float(r[L.R_Z]), float(r[L.R_S]), float(r[L.R_V]), float(r[L.R_M]), float(r[L.R_SH]),
-                     int(r[L.R_WEIGHT]), L.REASON_NAMES[reason] if reason else ""))
-    return write_csv(path, PATH_COLUMNS, rows)
+    rec = rec[order]
+    floats = [[repr(v) for v in rec[:, k].tolist()]
+              for k in (L.R_T, L.R_X, L.R_Y, L.R_Z, L.R_S, L.R_V, L.R_M, L.R_SH)]
+    ints = [[str(v) for v in rec[:, k].astype(np.int64).tolist()] for k in (L.R_ID, L.R_PARENT, L.R_WEIGHT)]
+    reasons = [L.REASON_NAMES[r] if r else "" for r in rec[:, L.R_REASON].astype(np.int64).tolist()]
+    t, x, y, z, s, v, m, sh = floats
+    pid, parent, weight = ints
+    # every cell is a number or a reason name (no comma, quote or line break): the lines csv.writer writes
+    lines = [",".join(PATH_COLUMNS)]
+    lines.extend(map(",".join, zip(t, pid, parent, x, y, z, s, v, m, sh, weight, reasons)))
+    lines.append("")
+    return write_text(path, "\n".join(lines))
 
 
 def paths_geojson(run) -> dict:

@@ -17,7 +17,6 @@ A new analytic surface: append its kernel to :data:`TERRAIN_KERNELS` and a branc
 from __future__ import annotations
 
 import numba
-import numpy as np
 from numba import njit, types
 from numba.extending import overload
 
