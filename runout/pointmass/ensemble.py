@@ -2,7 +2,7 @@
 
 Members differ in effect parameters, start (position, mass, speed) and, for analytic terrains, terrain
 parameters (slope, curvature...) that keep the grid. :func:`build_members` packs validated variant
-scenes into the kernel arrays; :func:`run_members` runs them in one ``numba.prange`` kernel or in chunks
+scenes into the kernel arrays; :func:`run_members` runs them in one call of the threaded driver or in chunks
 (serially, or on Dask distributed workers); members are independent, so every way gives identical
 results. :func:`hazard_maps` reduces the visits to the reach probability and max-speed percentiles per
 node.
@@ -165,7 +165,7 @@ def run_members(members: Members, *, chunk_members: int | None = None, client=No
     client : distributed.Client, optional
         Run chunks as Dask tasks.
     parallel : bool, optional
-        For the one-kernel run: ``numba.prange`` over members (default: from
+        For the one-call run: members on ``numba.get_num_threads()`` threads (default: from
         :data:`runout.pointmass.model.PARALLEL_MIN_MEMBERS` members on).
     """
     n = members.size
