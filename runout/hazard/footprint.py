@@ -38,8 +38,11 @@ def _grow(nodes, speeds, need):
         size *= 2
     n2 = np.empty(size, dtype=np.int64)
     v2 = np.empty(size)
-    n2[:nodes.size] = nodes
-    v2[:speeds.size] = speeds
+    # element loops, not slice assignments: a slice assignment compiles numba's shape-mismatch error with
+    # its message formatting (measured: 2.2 s of a cold ``runout hazard``)
+    for k in range(nodes.size):
+        n2[k] = nodes[k]
+        v2[k] = speeds[k]
     return n2, v2
 
 
@@ -68,8 +71,11 @@ def lateral_band_kernel(offsets, nodes, speeds, ncols, nrows, half_width_cells, 
     """
     n_members = offsets.size - 1
     n_nodes = ncols * nrows
-    mark = np.full(n_nodes, -1, dtype=np.int32)     # member that visited the node (input)
-    seen = np.full(n_nodes, -1, dtype=np.int32)     # member that already has the node in its output
+    mark = np.empty(n_nodes, dtype=np.int32)        # member that visited the node (input)
+    seen = np.empty(n_nodes, dtype=np.int32)        # member that already has the node in its output
+    for k in range(n_nodes):                        # -1: none (a loop: np.full costs 0.4 s of compile)
+        mark[k] = -1
+        seen[k] = -1
     where = np.zeros(n_nodes, dtype=np.int64)       # position of the node in the output
     cap = max(16, 4 * nodes.size + n_members * release_nodes.size)
     out_nodes = np.empty(cap, dtype=np.int64)
