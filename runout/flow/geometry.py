@@ -44,17 +44,44 @@ def cell_geometry(terrain, g: float = 9.81) -> tuple[np.ndarray, np.ndarray]:
         hxx[bad] = hxy[bad] = hyy[bad] = 0.0
     for a in (zx, zy, hxx, hxy, hyy):
         a[wall | ~np.isfinite(a)] = 0.0
+    hxx, hyy, hxy, hxym = _directional_hessian(z.reshape(shape), wall.reshape(shape) | bad.reshape(shape),
+                                               terrain.cell_size_m, hxx, hyy, hxy)
     z[wall] = np.nanmax(z) if np.isfinite(z).any() else 0.0
     c2 = 1.0 / (1.0 + zx * zx + zy * zy)
     geo = np.empty((K.NGEO,) + shape)
     layers = {K.G_Z: z, K.G_C2: c2, K.G_COS: np.sqrt(c2), K.G_ZX: zx, K.G_ZY: zy, K.G_HXX: hxx,
               K.G_HXY: hxy, K.G_HYY: hyy, K.G_GXX: g * (1.0 - c2 * zx * zx),
-              K.G_GYY: g * (1.0 - c2 * zy * zy), K.G_GXY: -g * c2 * zx * zy}
+              K.G_GYY: g * (1.0 - c2 * zy * zy), K.G_GXY: -g * c2 * zx * zy, K.G_HXYM: hxym}
     for k, v in layers.items():
         geo[k] = v.reshape(shape)
     _face_layers(geo, wall.reshape(shape), terrain.cell_size_m, g)
     _derived_layers(geo, wall.reshape(shape))
     return geo, wall.reshape(shape).astype(np.uint8)
+
+
+def _directional_hessian(z, skip, dx, hxx, hyy, hxy):
+    """Bed Hessian of the centrifugal term u·∇∇z·u, per quadrant of the flow direction: the quadratic form
+    through the three-point second differences along x (d0), y (d90) and the quadrant's diagonal (d45
+    for u v >= 0, d135 for u v < 0). Exact for quadratic beds, and zero along a straight V gully at 0, 45,
+    90 or 135 degrees to the grid: the bicubic surface's Hessian mixes the gully's cross curvature into
+    the direction along it once the gully is oblique (0.25 (1/m) along a 30-degree V at 45 degrees with 5 m
+    cells, i.e. ten times g at 20 m/s). The bicubic values stay where a neighbour is a wall, outside the
+    grid or unsampled. Returns flat (hxx, hyy, hxy, hxym)."""
+    zz = np.where(skip, np.nan, z)
+    p = np.pad(zz, 1, constant_values=np.nan)
+    c = p[1:-1, 1:-1]
+    d0 = (p[1:-1, 2:] - 2.0 * c + p[1:-1, :-2]) / dx ** 2
+    d90 = (p[2:, 1:-1] - 2.0 * c + p[:-2, 1:-1]) / dx ** 2
+    d45 = (p[2:, 2:] - 2.0 * c + p[:-2, :-2]) / (2.0 * dx ** 2)
+    d135 = (p[2:, :-2] - 2.0 * c + p[:-2, 2:]) / (2.0 * dx ** 2)
+    ok = (np.isfinite(d0) & np.isfinite(d90) & np.isfinite(d45) & np.isfinite(d135)).reshape(-1)
+    hxx, hyy, hxy = hxx.copy(), hyy.copy(), hxy.copy()
+    hxym = hxy.copy()
+    hxx[ok] = d0.reshape(-1)[ok]
+    hyy[ok] = d90.reshape(-1)[ok]
+    hxy[ok] = (d45 - 0.5 * (d0 + d90)).reshape(-1)[ok]
+    hxym[ok] = (0.5 * (d0 + d90) - d135).reshape(-1)[ok]
+    return hxx, hyy, hxy, hxym
 
 
 def _derived_layers(geo: np.ndarray, wall: np.ndarray) -> None:

@@ -52,7 +52,10 @@ FOLLOW_FROM, FOLLOW_FULL = 0.01, 0.1
 
 # -- geometry layers of ``geo`` (float64 array of shape (NGEO, nrows, ncols)) --------------------------
 G_Z, G_C2, G_COS, G_ZX, G_ZY, G_HXX, G_HXY, G_HYY, G_GXX, G_GYY, G_GXY, G_C2FX, G_GFX, G_SFX, G_C2FY, G_GFY, \
-    G_SFY, G_IC2, G_IC2FX, G_IC2FY, G_KE, G_KW, G_KN, G_KS, NGEO = range(25)
+    G_SFY, G_IC2, G_IC2FX, G_IC2FY, G_KE, G_KW, G_KN, G_KS, G_HXYM, NGEO = range(26)
+#: G_HXX, G_HYY, G_HXY / G_HXYM: the bed Hessian of the centrifugal term for flow with u v >= 0 / u v < 0 (the
+#: quadratic form through the node's second differences along x, y and the diagonal of that quadrant,
+#: :func:`runout.flow.geometry.cell_geometry`)
 #: G_C2FX, G_GFX, G_SFX: cos² θ, g M_xx and the slope dz/dx of the face east of a cell (from the bed jump
 #: across it, so that the face problem sees the slope the bed reconstruction sees); G_*FY: face north.
 #: Derived once per terrain (the kernels would otherwise divide per face and stage): G_IC2 = 1 / c² of the
@@ -621,7 +624,8 @@ def _resist(H, QX, QY, E, RES, geo, wall, lo, hi, params, dt, diag):
             s = _speed(u, v, zx, zy)
             gn = g * cos
             if curv:
-                kap = geo[G_HXX, r, c] * u * u + 2.0 * geo[G_HXY, r, c] * u * v + geo[G_HYY, r, c] * v * v
+                hxy = geo[G_HXY, r, c] if u * v >= 0.0 else geo[G_HXYM, r, c]
+                kap = geo[G_HXX, r, c] * u * u + 2.0 * hxy * u * v + geo[G_HYY, r, c] * v * v
                 gn += cos * kap
                 if gn < 0.0:
                     gn = 0.0

@@ -146,10 +146,12 @@ def test_flow_model_options(capsys):
 
 #: measured with the flow model on the shipped avaKot (benchmarks/flow-avaframe.md): runout angle minus
 #: com1DFA's (avaKotNullTest, AIMEC along path_aimec, 1 kPa) and IoU of peak pressure > 1 kPa (2026-12-25:
-#: terrain-following gravity of moving cells, implicit drag, com1DFA's curvature term in the friction;
-#: before: 0.897 and 0.612; the goals are |d angle| <= 0.5 deg, met, and IoU >= 0.8, missed)
-AVAKOT_ANGLE_DIFFERENCE_DEG = 0.367
-AVAKOT_IOU = 0.793
+#: terrain-following gravity of moving cells, implicit drag, com1DFA's curvature term in the friction, its
+#: bed Hessian from directional second differences; before: 0.897 and 0.612, then 0.367 and 0.793 with the
+#: bicubic Hessian, whose oblique-gully artefact slowed the gullies; the goals are |d angle| <= 0.5 deg and
+#: IoU >= 0.8, both missed)
+AVAKOT_ANGLE_DIFFERENCE_DEG = 0.667
+AVAKOT_IOU = 0.794
 
 
 def test_flow_side_by_side_with_com1dfa_on_avakot():
