@@ -32,8 +32,8 @@ from runout.scene.schema import Context
 
 #: the last side-by-side measurement of com1DFA and this model on avaKot, one core each
 #: (benchmarks/flow-avaframe.md, section "runout bench flow: com1DFA and the flow in one run")
-LAST_MEASURED = {"date": "2026-12-20", "com1dfa_wall_time_s": 28.1, "runout_wall_time_s": 11.1, "ratio": 2.54,
-                 "load_average_1min": 1.3, "source": "benchmarks/flow-avaframe.md"}
+LAST_MEASURED = {"date": "2026-12-25", "com1dfa_wall_time_s": 36.7, "runout_wall_time_s": 4.8, "ratio": 7.67,
+                 "load_average_1min": 0.9, "source": "benchmarks/flow-avaframe.md"}
 
 
 def _model(terrain, effects, **numerics):
