@@ -38,6 +38,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from mps.fluid.csr import row_diagonal, row_dot
+
 #: rows per chunk of the deterministic dot products (partial sums added in chunk order)
 CHUNK = 1024
 #: rows per block of the hybrid Gauss-Seidel smoother (fixed, so results do not depend on threads)
@@ -126,11 +128,7 @@ def diagonal(indptr, indices, data, n):
     """Diagonal of a CSR matrix (sum of the entries of column i in row i)."""
     d = np.zeros(n)
     for i in prange(n):
-        total = 0.0
-        for s in range(indptr[i], indptr[i + 1]):
-            if indices[s] == i:
-                total += data[s]
-        d[i] = total
+        d[i] = row_diagonal(indptr, indices, data, i)
     return d
 
 
@@ -517,24 +515,16 @@ def _smooth(ptr, lower, upper, ind, val, x, b, dinv, t, zero, r, part, par):
     return total
 
 
-@njit(cache=True, inline="always")
-def _row(ptr, ind, val, i, v):
-    total = 0.0
-    for s in range(ptr[i], ptr[i + 1]):
-        total += val[s] * v[ind[s]]
-    return total
-
-
 @njit(cache=True, parallel=True)
 def _restrict(rptr, rind, rval, qptr, qind, qval, b, x, bc, xc, par):
     """Restricted residual :math:`b_c = R(b - A x) = R b - (R A) x` and :math:`x_c = 0` on the next level."""
     if par:
         for i in prange(bc.shape[0]):
-            bc[i] = _row(rptr, rind, rval, i, b) - _row(qptr, qind, qval, i, x)
+            bc[i] = row_dot(rptr, rind, rval, i, b) - row_dot(qptr, qind, qval, i, x)
             xc[i] = 0.0
     else:
         for i in range(bc.shape[0]):
-            bc[i] = _row(rptr, rind, rval, i, b) - _row(qptr, qind, qval, i, x)
+            bc[i] = row_dot(rptr, rind, rval, i, b) - row_dot(qptr, qind, qval, i, x)
             xc[i] = 0.0
 
 
@@ -543,10 +533,10 @@ def _prolong(ptr, ind, val, xc, x, par):
     """``x += P x_c``."""
     if par:
         for i in prange(x.shape[0]):
-            x[i] += _row(ptr, ind, val, i, xc)
+            x[i] += row_dot(ptr, ind, val, i, xc)
     else:
         for i in range(x.shape[0]):
-            x[i] += _row(ptr, ind, val, i, xc)
+            x[i] += row_dot(ptr, ind, val, i, xc)
 
 
 @njit(cache=True, parallel=True)
@@ -617,6 +607,16 @@ def vcycle(h, r, z, xw, bw, tw, part):
 
 # --- CG ----------------------------------------------------------------------------------------------
 @njit(cache=True, inline="always")
+def _sum_parts(part, nc):
+    """The in-order sum of the first ``nc`` per-chunk sums (the fixed order that makes a reduction
+    independent of the thread count)."""
+    total = 0.0
+    for c in range(nc):
+        total += part[c]
+    return total
+
+
+@njit(cache=True, inline="always")
 def _dot_chunk(a, b, lo, hi):
     s = 0.0
     for i in range(lo, hi):
@@ -637,10 +637,7 @@ def chunk_dot(a, b):
     else:
         for c in range(nc):
             part[c] = _dot_chunk(a, b, c * CHUNK, min(n, (c + 1) * CHUNK))
-    total = 0.0
-    for c in range(nc):
-        total += part[c]
-    return total
+    return _sum_parts(part, nc)
 
 
 @njit(cache=True, parallel=True)
@@ -651,16 +648,11 @@ def _spmv_dot(indptr, indices, data, p, ap, part):
     for c in prange(nc):
         s = 0.0
         for i in range(c * CHUNK, min(n, (c + 1) * CHUNK)):
-            total = 0.0
-            for q in range(indptr[i], indptr[i + 1]):
-                total += data[q] * p[indices[q]]
+            total = row_dot(indptr, indices, data, i, p)
             ap[i] = total
             s += p[i] * total
         part[c] = s
-    total = 0.0
-    for c in range(nc):
-        total += part[c]
-    return total
+    return _sum_parts(part, nc)
 
 
 @njit(cache=True, parallel=True)
@@ -671,16 +663,10 @@ def _residual_norm2(indptr, indices, data, x, b, r, part):
     for c in prange(nc):
         s = 0.0
         for i in range(c * CHUNK, min(n, (c + 1) * CHUNK)):
-            total = 0.0
-            for q in range(indptr[i], indptr[i + 1]):
-                total += data[q] * x[indices[q]]
-            r[i] = b[i] - total
+            r[i] = b[i] - row_dot(indptr, indices, data, i, x)
             s += r[i] * r[i]
         part[c] = s
-    total = 0.0
-    for c in range(nc):
-        total += part[c]
-    return total
+    return _sum_parts(part, nc)
 
 
 @njit(cache=True, inline="always")
@@ -705,10 +691,7 @@ def _update(x, p, r, ap, alpha, part):
     else:
         for c in range(nc):
             part[c] = _update_chunk(x, p, r, ap, alpha, c * CHUNK, min(n, (c + 1) * CHUNK))
-    total = 0.0
-    for c in range(nc):
-        total += part[c]
-    return total
+    return _sum_parts(part, nc)
 
 
 @njit(cache=True, parallel=True)

@@ -26,6 +26,7 @@ import numpy as np
 from numba import njit
 
 from dem_terrains.errors import SimulationError
+from mps.fluid.csr import row_diagonal, row_dot
 
 
 @njit(cache=True)
@@ -33,10 +34,7 @@ def spmv(indptr, indices, data, v, out):
     """``out = A v`` for a CSR matrix."""
     n = len(indptr) - 1
     for i in range(n):
-        total = 0.0
-        for s in range(indptr[i], indptr[i + 1]):
-            total += data[s] * v[indices[s]]
-        out[i] = total
+        out[i] = row_dot(indptr, indices, data, i, v)
 
 
 @njit(cache=True)
@@ -65,10 +63,7 @@ def cg_jacobi(indptr, indices, data, b, x, tol, maxiter):
     n = b.shape[0]
     dinv = np.empty(n)
     for i in range(n):
-        d = 0.0
-        for s in range(indptr[i], indptr[i + 1]):
-            if indices[s] == i:
-                d += data[s]
+        d = row_diagonal(indptr, indices, data, i)
         dinv[i] = 1.0 / d if d > 0.0 else 1.0
     bnorm2 = dot(b, b)
     if bnorm2 == 0.0:
@@ -91,9 +86,7 @@ def cg_jacobi(indptr, indices, data, b, x, tol, maxiter):
     while rr > target and it < maxiter:
         pap = 0.0
         for i in range(n):
-            total = 0.0
-            for s in range(indptr[i], indptr[i + 1]):
-                total += data[s] * p[indices[s]]
+            total = row_dot(indptr, indices, data, i, p)
             ap[i] = total
             pap += p[i] * total
         if pap <= 0.0:

@@ -152,6 +152,14 @@ def max_wave_speed(H, QX, QY, geo, wall, lo, hi, dry):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _wet_velocity(d, u, v, dry):
+    """``(u, v)`` of a face state, zero where its depth ``d`` is dry (``d <= dry``)."""
+    if d <= dry:
+        return 0.0, 0.0
+    return u, v
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _hll(dl, ul, vl, dr, ur, vr, g):
     """HLL flux (mass, normal momentum, tangential momentum) of the shallow-water system in D."""
     if dl <= 0.0 and dr <= 0.0:
@@ -333,12 +341,8 @@ def _face(dl, el, ul, vl, dr, er, ur, vr, gf, inv, hold, dmax, dry):
     zs = min(max(zl, zr), min(el, er))
     dls = max(0.0, min(el - zs, dl))
     drs = max(0.0, min(er - zs, dr))
-    if dls <= dry:
-        ul = 0.0
-        vl = 0.0
-    if drs <= dry:
-        ur = 0.0
-        vr = 0.0
+    ul, vl = _wet_velocity(dls, ul, vl, dry)
+    ur, vr = _wet_velocity(drs, ur, vr, dry)
     f0, f1, f2 = _hll(dls, ul, vl, drs, ur, vr, gf)
     k = 0.5 * gf * inv
     # bed force between each cell's face value and the face bed: k (D + D*) / 2 (z* - z)
@@ -352,12 +356,8 @@ def _blended_face(dl, el, ul, vl, dr, er, ur, vr, gf, inv, hold, dmax, dry, w):
     bed acts through the cells' gravity, :func:`_bed_source`)."""
     if w <= 0.0:
         return _face(dl, el, ul, vl, dr, er, ur, vr, gf, inv, hold, dmax, dry)
-    if dl <= dry:
-        ul = 0.0
-        vl = 0.0
-    if dr <= dry:
-        ur = 0.0
-        vr = 0.0
+    ul, vl = _wet_velocity(dl, ul, vl, dry)
+    ur, vr = _wet_velocity(dr, ur, vr, dry)
     f0, f1, f2 = _hll(max(dl, 0.0), ul, vl, max(dr, 0.0), ur, vr, gf)
     if w >= 1.0:
         return f0 * inv, f1 * inv, f2 * inv, 0.0, 0.0

@@ -245,7 +245,13 @@ def integrate_member(i, m, inputs, outputs, vis_cap):
         vis_v[base + k] = loc_v[k]
 
 
-def run_parallel(members, inputs, outputs, vis_cap, chunk=4):
+#: members per chunk of the parallel driver, handed out to the threads as they become free (one equal
+#: share per thread up front would not do: members differ several-fold in their steps, and a thread
+#: descheduled on a shared machine would hold up the block's end)
+PARALLEL_CHUNK = 4
+
+
+def run_parallel(members, inputs, outputs, vis_cap, chunk=PARALLEL_CHUNK):
     """Run ``members`` on ``numba.get_num_threads()`` threads (same results as :func:`run_serial`).
 
     Python threads, each taking the next ``chunk`` members when it becomes free, call the compiled

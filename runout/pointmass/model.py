@@ -39,10 +39,6 @@ PARALLEL_MIN_MEMBERS = 64
 #: block to block) stay small, instead of one buffer for all members (200 MB for 10 000 members, whose
 #: first touch cost up to 0.5 s of system time)
 MEMBER_BLOCK = 2048
-#: members per chunk of the parallel driver, handed out to the threads as they become free (one equal
-#: share per thread up front would not do: members differ several-fold in their steps, and a thread
-#: descheduled on a shared machine would hold up the block's end)
-PARALLEL_CHUNK = 4
 #: size of the per-block visit buffers (node index + speed per slot: 16 bytes)
 VISIT_BUFFER_BYTES = 4e7
 #: lift-off tolerance on a DEM, in cells: with ``lift_off = "end"`` a path ends when a free point would
@@ -51,17 +47,6 @@ VISIT_BUFFER_BYTES = 4e7
 #: slope at the break node), a spurious convex bump whose negative normal force at speed ended paths at
 #: ordinary slope feet; a real crest separates the flight without bound.
 LIFT_HEIGHT_CELLS = 0.25
-
-
-def _call(driver, members, inputs, outputs, vis_cap) -> None:
-    """Call a driver; the parallel one hands out its members in chunks of :data:`PARALLEL_CHUNK`.
-
-    The chunking changes which thread runs a member, not its results (members share nothing).
-    """
-    if driver is run_parallel:
-        driver(members, inputs, outputs, vis_cap, PARALLEL_CHUNK)
-    else:
-        driver(members, inputs, outputs, vis_cap)
 
 
 @dataclass(frozen=True)
@@ -305,7 +290,7 @@ class PointMassModel:
         node_parts, speed_parts, over = [], [], []
         for a in range(0, n, block):
             members = np.arange(a, min(a + block, n), dtype=np.int64)
-            _call(driver, members, inputs, (rec, vis_node, vis_v, out), vis_cap)
+            driver(members, inputs, (rec, vis_node, vis_v, out), vis_cap)
             counts = out[members, L.O_VISITS].astype(np.int64)
             fits = counts <= vis_cap
             over.extend(members[~fits].tolist())
@@ -337,7 +322,7 @@ class PointMassModel:
             vv2 = np.zeros(over.size * cap2)
             out2 = out.copy()
             rec2 = np.zeros((1, L.N_REC)) if not record else np.zeros((max(int(out[0, L.O_RECORDS]), 1), L.N_REC))
-            _call(driver, over, inputs, (rec2, vn2, vv2, out2), cap2)
+            driver(over, inputs, (rec2, vn2, vv2, out2), cap2)
             for k, m in enumerate(over):
                 a = k * cap2
                 nodes[offsets[m]:offsets[m + 1]] = vn2[a:a + counts[m]]
